@@ -1,0 +1,60 @@
+# The workspace's two commands, `make demo` and `make test`, and the steps they are made of.
+# Each target installs what it needs first (tools/install-deps.sh, idempotent), so both work on a
+# bare Debian 12 machine as root. Everything ROS runs with Debian's /usr/bin/python3 first on
+# PATH: a pyenv (or any other) python3 earlier on PATH has no rospy.
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export PYENV_VERSION := system
+# Loopback unless the user says otherwise: ROS 1 has no authentication.
+export ROS_HOSTNAME ?= 127.0.0.1
+export ROS_IP ?= 127.0.0.1
+export PYTHONDONTWRITEBYTECODE := 1
+
+PY      := /usr/bin/python3
+WS      := $(CURDIR)
+ROSENV  := set +u; source $(WS)/devel/setup.bash; set -u
+PKGDIRS := src rosbag_tests
+UNIT    := $(shell find $(PKGDIRS) -type d -path '*/test/unit' 2>/dev/null | sort)
+PYSRC   := $(shell find $(PKGDIRS) bench tools -name '*.py' -not -path '*/build/*' 2>/dev/null | sort)
+OUT     := $(WS)/out
+JOBS    ?= 2
+
+.PHONY: all deps build test unit lint rostest demo bench clean
+all: build
+
+deps:
+	@tools/install-deps.sh
+
+# PYTHON_EXECUTABLE is cached by CMake: a build/ configured with another python is redone.
+build: deps
+	@if [ -f build/CMakeCache.txt ] && ! grep -q '^PYTHON_EXECUTABLE:FILEPATH=$(PY)$$' build/CMakeCache.txt; then rm -rf build devel; fi
+	catkin_make --source . --build build -DPYTHON_EXECUTABLE=$(PY) -DCATKIN_ENABLE_TESTING=ON >/dev/null \
+	  || catkin_make --source . --build build -DPYTHON_EXECUTABLE=$(PY)
+
+unit: build
+	$(ROSENV); mkdir -p build/test_results/unit; \
+	  $(PY) -m pytest -q -p no:cacheprovider --junitxml=build/test_results/unit/pytest.xml $(UNIT)
+
+lint: deps
+	catkin_lint -W2 --strict --explain $(PKGDIRS)
+	$(PY) -m pyflakes $(PYSRC)
+
+# catkin_make run_tests exits 0 even when tests fail: catkin_test_results is the gate.
+rostest: build
+	rm -rf build/test_results/[!u]*
+	$(ROSENV); catkin_make --source . --build build -DPYTHON_EXECUTABLE=$(PY) run_tests -j$(JOBS) >build/run_tests.log 2>&1 \
+	  || { tail -n 40 build/run_tests.log; exit 1; }
+	$(ROSENV); catkin_test_results --verbose build/test_results | tail -n 60; \
+	  catkin_test_results build/test_results
+
+test: lint unit rostest
+
+demo: build
+	$(ROSENV); $(PY) tools/demo.py --out $(OUT)
+
+bench: build
+	$(ROSENV); for b in bench/*.py; do echo "== $$b"; $(PY) $$b; done
+
+clean:
+	rm -rf build devel install out
