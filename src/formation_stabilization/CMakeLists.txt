@@ -1,0 +1,21 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(formation_stabilization)
+
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+
+catkin_python_setup()
+
+add_service_files(FILES SetFormation.srv SetRotation.srv)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
+
+catkin_install_python(PROGRAMS nodes/formation_stabilization_node
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/node.test)
+endif()
