@@ -37,7 +37,7 @@ unit: build
 	  $(PY) -m pytest -q -p no:cacheprovider --junitxml=build/test_results/unit/pytest.xml $(UNIT)
 
 lint: deps
-	catkin_lint -W2 --strict --explain $(PKGDIRS)
+	catkin_lint -W2 --strict --explain --offline $(PKGDIRS)
 	$(PY) -m pyflakes $(PYSRC)
 
 # catkin_make run_tests exits 0 even when tests fail: catkin_test_results is the gate.

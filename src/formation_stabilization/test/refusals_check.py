@@ -1,97 +1,24 @@
 #!/usr/bin/env python3
 """rostest: every bad configuration of the contract makes the node exit non-zero at start-up
 with a fatal message that names the parameter."""
-import copy
 import os
 import subprocess
+import sys
 import unittest
 
-import rospkg
 import rospy
 import rostest
-import yaml
 
-NAN = float('nan')
-
-
-def default_config():
-    path = os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'config', 'default.yaml')
-    with open(path) as f:
-        return yaml.safe_load(f)
-
-
-def without(key):
-    def f(c):
-        del c[key]
-    return f
-
-
-def setter(key, value):
-    def f(c):
-        c[key] = value
-    return f
-
-
-def _adj(**cells):
-    def f(c):
-        for k, v in cells.items():
-            i, j = int(k[1]), int(k[2])
-            c['adjacency'][i][j] = v
-    return f
-
-
-def _disconnected(c):
-    c['adjacency'] = [[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 1], [0, 0, 1, 0]]
-
-
-def _line_rows(rows):
-    def f(c):
-        c['formations']['line'] = rows
-    return f
-
-
-# (case, mutation of the default config, parameter the message must name)
-CASES = [
-    ('missing agents', without('agents'), '~agents'),
-    ('missing adjacency', without('adjacency'), '~adjacency'),
-    ('missing formations', without('formations'), '~formations'),
-    ('missing formation', without('formation'), '~formation'),
-    ('agents not a list', setter('agents', 'turtle0'), '~agents'),
-    ('duplicate agents', setter('agents', ['turtle0', 'turtle0', 'turtle2', 'turtle3']), '~agents'),
-    ('adjacency 3 rows', lambda c: c['adjacency'].pop(), '~adjacency'),
-    ('adjacency 3 columns', lambda c: [r.pop() for r in c['adjacency']], '~adjacency'),
-    ('adjacency ragged', lambda c: c['adjacency'][1].pop(), '~adjacency'),
-    ('adjacency non-numeric', _adj(a01='heavy'), '~adjacency'),
-    ('adjacency non-finite', _adj(a01=NAN), '~adjacency'),
-    ('adjacency negative', _adj(a01=-0.5), '~adjacency'),
-    ('adjacency diagonal', _adj(a22=1.0), '~adjacency'),
-    ('no globally reachable node', _disconnected, '~adjacency'),
-    ('h zero', setter('h', 0.0), '~h'),
-    ('h one', setter('h', 1.0), '~h'),
-    ('h above one', setter('h', 1.5), '~h'),
-    ('h not a number', setter('h', 'fast'), '~h'),
-    ('h non-finite', setter('h', NAN), '~h'),
-    ('rate zero', setter('rate', 0.0), '~rate'),
-    ('rate negative', setter('rate', -10.0), '~rate'),
-    ('theta non-finite', setter('theta', float('inf')), '~theta'),
-    ('reached_tolerance zero', setter('reached_tolerance', 0.0), '~reached_tolerance'),
-    ('unknown active formation', setter('formation', 'hexagon'), '~formation'),
-    ('formation 3 rows', _line_rows([[0, 0], [1, 1], [2, 2]]), '~formations/line'),
-    ('formation 5 rows', _line_rows([[0, 0], [1, 1], [2, 2], [3, 3], [4, 4]]), '~formations/line'),
-    ('formation non-finite', _line_rows([[0, 0], [1, NAN], [2, 2], [3, 3]]), '~formations/line'),
-    ('formation not planar', _line_rows([[0, 0, 0], [1, 1, 1], [2, 2, 2], [3, 3, 3]]), '~formations/line'),
-    ('formations empty', setter('formations', {}), '~formations'),
-]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bad_configs import bad_configs  # noqa: E402
 
 
 class RefusalTest(unittest.TestCase):
     def test_every_bad_configuration_is_refused(self):
-        base = default_config()
-        for start in range(0, len(CASES), 6):  # a few nodes at a time: two cores
+        cases = list(bad_configs())
+        for start in range(0, len(cases), 6):  # a few nodes at a time: two cores
             batch = []
-            for k, (case, mutate, param) in enumerate(CASES[start:start + 6], start):
-                cfg = copy.deepcopy(base)
-                mutate(cfg)
+            for k, (case, cfg, param) in enumerate(cases[start:start + 6], start):
                 rospy.set_param('/bad_config_%d' % k, cfg)
                 batch.append((case, param, subprocess.Popen(
                     ['rosrun', 'formation_stabilization', 'formation_stabilization_node', '__name:=bad_config_%d' % k],

@@ -1,0 +1,64 @@
+"""Unit tests of configuration validation: every refusal of the contract names its parameter."""
+import numpy as np
+import pytest
+from hypothesis import given
+
+from bad_configs import bad_configs, default_config
+from formation_stabilization import config
+from test_algorithm import unrooted_digraphs
+
+CASES = list(bad_configs())
+
+
+def test_default_is_the_report():
+    cfg = config.from_params(default_config(), dim=2)
+    assert cfg.agents == ['turtle0', 'turtle1', 'turtle2', 'turtle3']
+    assert np.allclose(cfg.adjacency, (np.ones((4, 4)) - np.eye(4)) / 3)
+    assert np.allclose(cfg.adjacency.sum(axis=1), 1.0)       # D_out = I_4, as the report sets it
+    assert cfg.h == 0.25 and cfg.theta == 0.0 and cfg.formation == 'square'
+    assert cfg.formations['square'].tolist() == [[0, 0], [0, 3], [3, 3], [3, 0]]
+    assert cfg.formations['line'].tolist() == [[0, 0], [1, 1], [2, 2], [3, 3]]
+    assert cfg.anchors == []
+
+
+@pytest.mark.parametrize('case, params, param', CASES, ids=[c[0] for c in CASES])
+def test_refusal_names_the_parameter(case, params, param):
+    with pytest.raises(config.ConfigError) as e:
+        config.from_params(params, dim=2)
+    assert str(e.value).startswith(param + ':')
+    assert e.value.reason
+
+
+@given(a=unrooted_digraphs())
+def test_graphs_without_a_globally_reachable_node_are_refused(a):
+    n = a.shape[0]
+    params = {'agents': ['a%d' % i for i in range(n)], 'adjacency': a.tolist(),
+              'formations': {'f': np.zeros((n, 2)).tolist()}, 'formation': 'f'}
+    with pytest.raises(config.ConfigError, match='globally reachable'):
+        config.from_params(params)
+
+
+def test_any_dimension_without_dim():
+    params = default_config()
+    params['formations'] = {'tetra': [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]}
+    params['formation'] = 'tetra'
+    assert config.from_params(params).formations['tetra'].shape == (4, 3)
+
+
+def test_anchor_is_reported():
+    params = default_config()
+    params['adjacency'][0] = [0, 0, 0, 0]
+    assert config.from_params(params).anchors == ['turtle0']
+
+
+def test_flat_formation():
+    assert config.flat_formation([0, 0, 1, 0, 1, 1, 0, 1], 4, 2).tolist() == [[0, 0], [1, 0], [1, 1], [0, 1]]
+    with pytest.raises(config.ConfigError, match='expected 8'):
+        config.flat_formation([0, 1], 4, 2)
+    with pytest.raises(config.ConfigError, match='not finite'):
+        config.flat_formation([0] * 7 + [float('nan')], 4, 2)
+
+
+def test_booleans_are_not_numbers():
+    with pytest.raises(config.ConfigError, match='~h'):
+        config.number('h', True, 0.0, 1.0)
