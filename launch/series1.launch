@@ -1,0 +1,26 @@
+<launch>
+  <!-- The report's test series 1: four turtles form the square Z1, then the formation switches to the line Z2.
+       roslaunch launch/series1.launch [seed:=N] [real_time_factor:=F] [record:=true bag:=FILE]
+       The scenario node carries out the steps, logs each one and a PASS/FAIL summary, and then
+       (exit_when_done:=true, the default) ends the launch. -->
+  <arg name="seed" default="1"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(env HOME)/.ros/series1.bag"/>
+  <arg name="sim" default="headless"/>
+  <arg name="snapshot_path" default="$(env HOME)/.ros/series1.png"/>
+  <arg name="exit_when_done" default="true"/>
+  <include file="$(find formation_stabilization)/launch/formation.launch">
+    <arg name="formation" value="square"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="snapshot_path" value="$(arg snapshot_path)"/>
+  </include>
+  <node pkg="formation_stabilization" type="scenario" name="scenario" output="screen"
+        required="$(arg exit_when_done)">
+    <param name="series" value="1"/>
+  </node>
+</launch>

@@ -1,0 +1,44 @@
+<launch>
+  <!-- The whole system of the report: simulator, one pose_conv and first_turn_then_move per
+       agent of the config, and the formation_stabilization node. square.launch and line.launch
+       include this file; see the README for the args. -->
+  <arg name="formation" default="square"/>   <!-- active formation of the default config -->
+  <arg name="default_config" value="$(find formation_stabilization)/config/default.yaml"/>
+  <arg name="config" default="$(arg default_config)"/>
+  <arg name="seed" default="0"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(env HOME)/.ros/formation.bag"/>
+  <arg name="sim" default="headless"/>      <!-- headless | turtlesim (the real one, where installed) -->
+  <arg name="snapshot_path" default="$(env HOME)/.ros/formation.png"/>
+  <arg name="respawn" default="false"/>
+
+  <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
+  <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
+
+  <node if="$(eval arg('sim') == 'headless')" pkg="headless_turtlesim" type="turtlesim_node"
+        name="turtlesim" output="screen" respawn="$(arg respawn)">
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="snapshot_path" value="$(arg snapshot_path)"/>
+  </node>
+  <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
+        output="screen" respawn="$(arg respawn)"/>
+
+  <node pkg="formation_stabilization" type="formation_stabilization_node" name="formation_stabilization"
+        output="screen" respawn="$(arg respawn)">
+    <rosparam command="load" file="$(arg config)"/>
+    <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
+  </node>
+
+  <node pkg="formation_stabilization" type="spawn_agents" name="spawn_agents" output="screen">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+
+  <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
+  <node pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn)"/>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
+        args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel)|/formation_stabilization/shape_error|/scenario/events'"/>
+</launch>

@@ -1,0 +1,56 @@
+"""launch_agents: starts one set of robot-side nodes per configured agent.
+
+roslaunch XML cannot loop over the configuration's list of agents, so this program reads the
+formation config (YAML), writes a launch file that includes ``agent.launch`` once per agent,
+and replaces itself with ``roslaunch`` on it. roslaunch then owns those nodes: respawn, output
+and a clean stop on Ctrl-C (the parent roslaunch's SIGINT reaches this process).
+
+Usage (from a launch file): launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]
+each name:=value is passed on to every agent.launch include. --sim is checked here, so that a
+launch file given an unknown simulator stops at once with a message saying so.
+"""
+import os
+import sys
+import tempfile
+
+import rospkg
+import yaml
+
+from formation_stabilization.launching import agents_launch_xml
+
+SIMULATORS = ('headless', 'turtlesim')
+
+
+def main(argv=None):
+    argv = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith('__')]  # drop __name:= etc.
+    if len(argv) >= 2 and argv[0] == '--sim':
+        if argv[1] not in SIMULATORS:
+            sys.stderr.write('launch_agents: unknown sim:=%s (known: %s)\n' % (argv[1], ', '.join(SIMULATORS)))
+            sys.exit(2)
+        argv = argv[2:]
+    if not argv:
+        sys.stderr.write('usage: launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]\n')
+        sys.exit(2)
+    path, extra = argv[0], argv[1:]
+    try:
+        with open(path) as f:
+            cfg = yaml.safe_load(f)
+        agents = cfg['agents']
+    except (OSError, yaml.YAMLError, KeyError, TypeError) as e:
+        sys.stderr.write('launch_agents: cannot read the agents of %s: %s\n' % (path, e))
+        sys.exit(1)
+    if not isinstance(agents, list) or not agents or not all(isinstance(a, str) for a in agents):
+        sys.stderr.write('launch_agents: agents in %s must be a non-empty list of names\n' % path)
+        sys.exit(1)
+    args = []
+    for a in extra:
+        if ':=' not in a:
+            sys.stderr.write('launch_agents: argument %r is not name:=value\n' % a)
+            sys.exit(2)
+        args.append(tuple(a.split(':=', 1)))
+    agent_launch = os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'launch', 'agent.launch')
+    fd, out = tempfile.mkstemp(prefix='agents-', suffix='.launch',
+                               dir=os.environ.get('ROS_LOG_DIR') or None)
+    with os.fdopen(fd, 'w') as f:
+        f.write(agents_launch_xml(agents, agent_launch, args))
+    os.execvp('roslaunch', ['roslaunch', '--disable-title', out])

@@ -1,0 +1,38 @@
+"""Helpers of the launch files, ROS-free: seeded spawn positions and the per-agent launch file.
+
+roslaunch XML cannot loop over a list, so the nodes of each configured agent are started from a
+launch file generated at launch time from the configuration's ``agents``.
+"""
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+WORLD = 11.088889  # turtlesim's world: 500 px at 45 px/m (float32 of 499/45)
+
+
+def spawn_poses(n, seed, world=WORLD, margin=1.0, min_separation=1.0, tries=10000):
+    """n poses (x, y, theta) uniform in [margin, world - margin]^2 with random headings, at least
+    ``min_separation`` apart where that is possible; the same seed gives the same poses."""
+    rng = np.random.default_rng(seed)
+    poses = []
+    for _ in range(n):
+        for attempt in range(tries):
+            x, y = rng.uniform(margin, world - margin, 2)
+            if all(np.hypot(x - px, y - py) >= min_separation for px, py, _ in poses):
+                break
+        poses.append((float(x), float(y), float(rng.uniform(-np.pi, np.pi))))
+    return poses
+
+
+def agents_launch_xml(agents, agent_launch, args=()):
+    """A launch file that includes ``agent_launch`` once per agent with ``agent:=<name>`` and the
+    given extra (name, value) args."""
+    lines = ['<launch>']
+    for name in agents:
+        lines.append('  <include file=%s>' % quoteattr(agent_launch))
+        lines.append('    <arg name="agent" value=%s/>' % quoteattr(name))
+        for k, v in args:
+            lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+        lines.append('  </include>')
+    lines.append('</launch>')
+    return '\n'.join(lines) + '\n'
