@@ -21,6 +21,7 @@
   </include>
   <node pkg="formation_stabilization" type="scenario" name="scenario" output="screen"
         required="$(arg exit_when_done)">
+    <param if="$(arg record)" name="params_out" value="$(arg bag).yaml"/>
     <param name="series" value="1"/>
   </node>
 </launch>

@@ -8,6 +8,9 @@ Private parameters:
     ~drive_distance metres the top-left turtle is driven away in series 2 (3.0)
     ~drive_speed    m/s of that drive (0.5)
     ~rotation       radians of series 3's rotation (pi/2, counter-clockwise)
+    ~params_out     path (optional): the formation node's parameters are written there as YAML
+                    at the start, beside a recorded bag, so a replay can configure a node as
+                    the recording was
 The formation node's parameters (/formation_stabilization/...) give the agents, formations and
 tolerance. Events are std_msgs/String holding JSON: {"series", "step", "kind": start|done|summary,
 "what", "t", ...}; the summary has "ok". The result is also left in ~result ("pass"/"fail").
@@ -19,6 +22,7 @@ import time
 
 import numpy as np
 import rospy
+import yaml
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64, String
 from std_srvs.srv import SetBool
@@ -105,8 +109,10 @@ class Scenario:
         raise StepFailed('shut down while waiting for ' + what)
 
     def call(self, what, fn, **req):
+        """Calls a service as one step; the event carries the request, so that a replay can
+        re-enact it on a live formation node."""
         self.step += 1
-        self.emit('start', what)
+        self.emit('start', what, action=dict(service=fn.resolved_name, request=req))
         r = fn(**req)
         if not r.success:
             raise StepFailed('%s refused: %s' % (what, r.message))
@@ -183,6 +189,10 @@ def main():
     while not rospy.is_shutdown() and rospy.get_time() == 0.0:  # simulated time not started yet
         time.sleep(0.05)
     sc = Scenario(series)
+    out = rospy.get_param('~params_out', '')
+    if out:
+        with open(out, 'w') as f:
+            yaml.safe_dump(rospy.get_param(FS), f, default_flow_style=None)
     ok, why = True, 'all steps done'
     try:
         sc.run()
