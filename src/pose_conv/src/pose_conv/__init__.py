@@ -1,0 +1,1 @@
+"""pose_conv: turtlesim Pose -> robot pose (PoseStamped + tf) converter."""
