@@ -19,5 +19,7 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>tf2_msgs</test_depend>
 </package>
