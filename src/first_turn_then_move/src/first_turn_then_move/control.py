@@ -5,9 +5,9 @@ TURN = 'turn'
 DRIVE = 'drive'
 STOP = 'stop'
 
-# Defaults a TurtleBot 2 (Kobuki base) can follow: its rated top speed is 0.7 m/s and about
-# 180 deg/s (3.14 rad/s); 0.5 m/s and 1.5 rad/s leave headroom for its acceleration limits and
-# are what the turtlebot teleop/navigation configs use as comfortable maxima.
+# Defaults a TurtleBot 2 (Kobuki base) can follow: it is specified for at most 0.7 m/s and
+# 180 deg/s, its gyro degrading above 110 deg/s (1.9 rad/s); 0.5 m/s and 1.5 rad/s stay below
+# both with headroom for its acceleration limits.
 DEFAULTS = dict(
     max_linear=0.5,        # m/s
     max_angular=1.5,       # rad/s
