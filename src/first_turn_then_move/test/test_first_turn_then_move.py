@@ -12,6 +12,7 @@ import rosgraph
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped, Twist
+from rosgraph_msgs.msg import Clock
 
 NODE = 'first_turn_then_move'
 
@@ -198,6 +199,54 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
         with feed.lock:
             last = feed.cmds[-1]
         self.assertEqual((last[1], last[2]), (0.0, 0.0), 'last command was not zero')
+
+    def test_7_time_jump_backwards_drops_stored_data(self):
+        # A second node under sim time, with /clock published here: the clock runs at 100 s,
+        # then jumps back to 5 s as when a bag loops. Stored data stamped 100 s would look
+        # "fresh" forever (negative age) unless the node drops it.
+        clock_pub = rospy.Publisher('/clock', Clock, queue_size=10)
+        sim = {'t': 100.0, 'run': True}
+        pose_pub = rospy.Publisher('/jump/robot_pose', PoseStamped, queue_size=10)
+        goal_pub = rospy.Publisher('/jump/goal', PoseStamped, queue_size=10)
+        feed = Feeder('/jump/')
+        feed.pose_pub.unregister()
+        feed.goal_pub.unregister()
+        publish = {'on': True}
+
+        def run_clock():
+            while sim['run'] and not rospy.is_shutdown():
+                sim['t'] += 0.01
+                stamp = rospy.Time.from_sec(sim['t'])
+                clock_pub.publish(Clock(clock=stamp))
+                if publish['on']:
+                    pose_pub.publish(pose_msg(1.0, 1.0, 0.0, stamp=stamp))
+                    goal_pub.publish(pose_msg(9.0, 1.0, stamp=stamp))
+                time.sleep(0.01)
+
+        rospy.set_param('/use_sim_time', True)
+        threading.Thread(target=run_clock, daemon=True).start()
+        p = self._run_node('/jump')
+        try:
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=10.0), 'never drove')
+            publish['on'] = False
+            sim['t'] = 5.0
+            t0 = time.monotonic()
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v == 0.0, timeout=2.0),
+                                 'kept driving on data from before the time jump')
+            time.sleep(0.5)
+            after = [c for c in feed.since(t0)]
+            self.assertTrue(after[-5:] and all(v == 0.0 for _, v, _w in after[-5:]))
+            publish['on'] = True
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=3.0),
+                                 'did not resume on fresh data')
+        finally:
+            sim['run'] = False
+            rospy.set_param('/use_sim_time', False)
+            p.send_signal(signal.SIGINT)
+            try:
+                p.communicate(timeout=10.0)
+            except subprocess.TimeoutExpired:
+                p.kill()
 
 
 if __name__ == '__main__':
