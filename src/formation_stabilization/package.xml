@@ -18,6 +18,12 @@
   <depend>std_msgs</depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>pose_conv</exec_depend>
+  <exec_depend>first_turn_then_move</exec_depend>
+  <exec_depend>headless_turtlesim</exec_depend>
+  <exec_depend>turtlesim</exec_depend>
+  <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

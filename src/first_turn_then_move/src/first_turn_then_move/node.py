@@ -5,6 +5,7 @@ import threading
 
 import rospy
 from geometry_msgs.msg import PoseStamped, Twist
+from std_srvs.srv import SetBool, SetBoolResponse
 
 from first_turn_then_move.control import (DEFAULTS, FirstTurnThenMove, quaternion_yaw,
                                           validate_params)
@@ -29,6 +30,17 @@ class FirstTurnThenMoveNode(object):
         self.pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
         self.subs = [rospy.Subscriber('robot_pose', PoseStamped, self.on_pose, queue_size=1),
                      rospy.Subscriber('goal', PoseStamped, self.on_goal, queue_size=1)]
+        self.enabled = True
+        rospy.Service('~set_enabled', SetBool, self.on_set_enabled)
+
+    def on_set_enabled(self, req):
+        """Pauses (publishes nothing, so that a person or another node may drive the robot) or
+        resumes the controller."""
+        with self.lock:
+            self.enabled = bool(req.data)
+            self.controller.reset()
+        rospy.loginfo('first_turn_then_move: %s' % ('resumed' if req.data else 'paused: cmd_vel left to others'))
+        return SetBoolResponse(True, 'enabled' if req.data else 'paused')
 
     def _accept(self, kind, msg):
         if _frame(msg.header.frame_id) != self.frame_id:
@@ -74,6 +86,8 @@ class FirstTurnThenMoveNode(object):
         """Compute and publish one command (zero unless both inputs are fresh)."""
         now = rospy.Time.now().to_sec()
         with self.lock:
+            if not self.enabled:
+                return
             values, problems, jumped = self.fresh.check(now)
             if values is None:
                 self.controller.reset()
@@ -128,7 +142,8 @@ def main():
     Subscribes ``robot_pose`` and ``goal`` (geometry_msgs/PoseStamped, frame ``~frame_id``);
     publishes ``cmd_vel`` (geometry_msgs/Twist) at ``~rate`` Hz of ROS time. Turns in place
     towards the goal, then drives to it; zero velocity when the pose or the goal is missing or
-    older than ``~timeout``, and once more at shutdown.
+    older than ``~timeout``, and once more at shutdown. Service ``~set_enabled``
+    (std_srvs/SetBool): false pauses the controller (it publishes nothing until resumed).
 
     Private parameters (defaults):
       ~rate (20.0 Hz), ~timeout (1.0 s), ~frame_id ('world'),
