@@ -1,0 +1,17 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(headless_turtlesim)
+
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS nodes/turtlesim_node
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  foreach(t interface kinematics sim_time draw_square shutdown)
+    add_rostest(test/${t}.test)
+  endforeach()
+endif()

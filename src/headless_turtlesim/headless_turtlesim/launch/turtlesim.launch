@@ -1,0 +1,10 @@
+<!-- The headless simulator alone. With sim_time:=true it owns /clock and runs real_time_factor
+     times faster than real time (0 = as fast as it can). -->
+<launch>
+  <arg name="sim_time" default="false"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <param name="/use_sim_time" value="$(arg sim_time)"/>
+  <node pkg="headless_turtlesim" type="turtlesim_node" name="turtlesim" output="screen">
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+  </node>
+</launch>

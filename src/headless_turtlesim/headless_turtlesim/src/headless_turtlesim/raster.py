@@ -1,0 +1,106 @@
+"""The 500x500 RGB path image that pens draw on and color_sensor reads, with no ROS dependency."""
+import math
+
+import numpy as np
+
+from headless_turtlesim.kinematics import METER, PIXELS
+
+DEFAULT_BACKGROUND = (69, 86, 255)
+DEFAULT_PEN = (179, 184, 255)
+DEFAULT_WIDTH = 3
+TURTLE_COLOR = (64, 200, 64)
+TURTLE_OUTLINE = (0, 70, 0)
+
+
+def to_pixel(x, yq):
+    """Pixel of a point in metres (Qt coords), rounded like QPointF::toPoint (positions are >= 0)."""
+    return int(math.floor(x * METER + 0.5)), int(math.floor(yq * METER + 0.5))
+
+
+def _stamp(width):
+    """Offsets (dy, dx) of the pixels a pen of this width covers around a point: a disc."""
+    r = width / 2.0
+    n = int(math.ceil(r))
+    dy, dx = np.mgrid[-n:n + 1, -n:n + 1]
+    keep = dx * dx + dy * dy <= r * r + 1e-9
+    if width <= 1:
+        keep = (dx == 0) & (dy == 0)
+    return dy[keep], dx[keep]
+
+
+class Canvas:
+    """The path image. Lines are drawn as a row of pen-wide discs: close to Qt, not pixel-exact."""
+
+    def __init__(self, background=DEFAULT_BACKGROUND):
+        self.image = np.empty((PIXELS, PIXELS, 3), dtype=np.uint8)
+        self._stamps = {}
+        self.clear(background)
+
+    def clear(self, rgb):
+        """Fill the whole image with one colour."""
+        self.image[:, :] = rgb
+
+    def pixel(self, x, yq):
+        """(r, g, b) under a point in metres, Qt coords; (0, 0, 0) outside, as QImage::pixel."""
+        px, py = to_pixel(x, yq)
+        if 0 <= px < PIXELS and 0 <= py < PIXELS:
+            r, g, b = self.image[py, px]
+            return int(r), int(g), int(b)
+        return 0, 0, 0
+
+    def _dot(self, px, py, width, rgb):
+        st = self._stamps.get(width)
+        if st is None:
+            st = self._stamps[width] = _stamp(width)
+        ys, xs = st[0] + py, st[1] + px
+        if px - width < 0 or py - width < 0 or px + width >= PIXELS or py + width >= PIXELS:
+            ok = (xs >= 0) & (xs < PIXELS) & (ys >= 0) & (ys < PIXELS)
+            ys, xs = ys[ok], xs[ok]
+        self.image[ys, xs] = rgb
+
+    def line(self, x0, y0, x1, y1, width, rgb, skip=None):
+        """Draw a pen line between two points in metres (Qt coords); return the last pixel stamped.
+
+        skip is a pixel already stamped with this pen (the end of the previous segment): a turtle
+        moves under a pixel per tick, so most segments then cost nothing.
+        """
+        width = max(1, int(width))
+        a, b = (x0 * METER, y0 * METER), (x1 * METER, y1 * METER)
+        n = int(math.ceil(math.hypot(b[0] - a[0], b[1] - a[1]) / 0.5))
+        if n > 4 * PIXELS:      # a clamped teleport can be long, never longer than the diagonal
+            n = 4 * PIXELS
+        last = skip
+        for k in range(n + 1):
+            t = k / n if n else 0.0
+            p = (int(math.floor(a[0] + (b[0] - a[0]) * t + 0.5)),
+                 int(math.floor(a[1] + (b[1] - a[1]) * t + 0.5)))
+            if p != last:
+                self._dot(p[0], p[1], width, rgb)
+                last = p
+        return last
+
+    def with_turtles(self, turtles):
+        """A copy of the image with a triangle per turtle (x, yq, theta in metres), nose along the heading."""
+        img = self.image.copy()
+        ys, xs = np.mgrid[0:PIXELS, 0:PIXELS]
+        for x, yq, theta in turtles:
+            cx, cy = x * METER, yq * METER
+            c, s = math.cos(theta), -math.sin(theta)        # image y points down
+            pts = [(cx + 12 * c, cy + 12 * s),
+                   (cx - 8 * c - 7 * s, cy - 8 * s + 7 * c),
+                   (cx - 8 * c + 7 * s, cy - 8 * s - 7 * c)]
+            lo_x, hi_x = int(max(0, min(p[0] for p in pts) - 1)), int(min(PIXELS, max(p[0] for p in pts) + 2))
+            lo_y, hi_y = int(max(0, min(p[1] for p in pts) - 1)), int(min(PIXELS, max(p[1] for p in pts) + 2))
+            if lo_x >= hi_x or lo_y >= hi_y:
+                continue
+            gx, gy = xs[lo_y:hi_y, lo_x:hi_x] + 0.5, ys[lo_y:hi_y, lo_x:hi_x] + 0.5
+            inside = np.ones(gx.shape, dtype=bool)
+            edge = np.zeros(gx.shape, dtype=bool)
+            for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1]):
+                ex, ey = bx - ax, by - ay
+                d = (ex * (gy - ay) - ey * (gx - ax)) / math.hypot(ex, ey)
+                inside &= d <= 0.0
+                edge |= np.abs(d) < 1.0
+            img[lo_y:hi_y, lo_x:hi_x][inside] = TURTLE_COLOR
+            img[lo_y:hi_y, lo_x:hi_x][inside & edge] = TURTLE_OUTLINE
+        return img
