@@ -94,13 +94,16 @@ class Canvas:
             if lo_x >= hi_x or lo_y >= hi_y:
                 continue
             gx, gy = xs[lo_y:hi_y, lo_x:hi_x] + 0.5, ys[lo_y:hi_y, lo_x:hi_x] + 0.5
-            inside = np.ones(gx.shape, dtype=bool)
+            pos = np.ones(gx.shape, dtype=bool)
+            neg = np.ones(gx.shape, dtype=bool)
             edge = np.zeros(gx.shape, dtype=bool)
             for (ax, ay), (bx, by) in zip(pts, pts[1:] + pts[:1]):
                 ex, ey = bx - ax, by - ay
                 d = (ex * (gy - ay) - ey * (gx - ax)) / math.hypot(ex, ey)
-                inside &= d <= 0.0
+                pos &= d >= 0.0
+                neg &= d <= 0.0
                 edge |= np.abs(d) < 1.0
+            inside = pos | neg          # same side of all three edges, whichever the winding
             img[lo_y:hi_y, lo_x:hi_x][inside] = TURTLE_COLOR
             img[lo_y:hi_y, lo_x:hi_x][inside & edge] = TURTLE_OUTLINE
         return img

@@ -1,0 +1,19 @@
+#!/usr/bin/env python3
+"""Test helper node: publishes a cmd_vel to turtle0..turtle{~count-1} at ~rate Hz of wall time."""
+import math
+import time
+
+import rospy
+from geometry_msgs.msg import Twist
+
+if __name__ == '__main__':
+    rospy.init_node('driver')
+    n, rate = rospy.get_param('~count', 4), rospy.get_param('~rate', 50.0)
+    pubs = [rospy.Publisher('turtle%d/cmd_vel' % k, Twist, queue_size=1) for k in range(n)]
+    tw, k = Twist(), 0
+    while not rospy.is_shutdown():
+        k += 1
+        tw.linear.x, tw.angular.z = 1.0, math.sin(0.05 * k)
+        for p in pubs:
+            p.publish(tw)
+        time.sleep(1.0 / rate)       # wall time: sim time may race ahead or stand still

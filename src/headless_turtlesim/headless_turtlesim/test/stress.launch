@@ -1,0 +1,13 @@
+<!-- Several turtles, simulated time as fast as possible, every turtle driven: used by shutdown.test. -->
+<launch>
+  <arg name="count" default="10"/>
+  <arg name="factor" default="0.0"/>
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="headless_turtlesim" type="turtlesim_node" name="turtlesim">
+    <param name="real_time_factor" value="$(arg factor)"/>
+    <rosparam param="random_spawn" subst_value="true">{count: $(arg count), seed: 1}</rosparam>
+  </node>
+  <node pkg="headless_turtlesim" type="cmd_driver.py" name="driver">
+    <param name="count" value="$(arg count)"/>
+  </node>
+</launch>

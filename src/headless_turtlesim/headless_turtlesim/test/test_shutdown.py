@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""rostest: SIGINT to roslaunch stops the simulator within a few seconds, also at factor 0."""
+import os
+import signal
+import socket
+import subprocess
+import time
+import unittest
+import xmlrpc.client
+
+import rospkg
+import rospy
+import rostest
+
+LAUNCH = os.path.join(rospkg.RosPack().get_path('headless_turtlesim'), 'test', 'stress.launch')
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(('127.0.0.1', 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:     # a zombie child of the roslaunch we reaped does not count
+        with open('/proc/%d/stat' % pid) as f:
+            return f.read().split(')')[-1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
+class Shutdown(unittest.TestCase):
+    def run_and_interrupt(self, count, factor):
+        port = free_port()
+        env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
+        proc = subprocess.Popen(['roslaunch', '-p', str(port), LAUNCH, 'count:=%d' % count,
+                                 'factor:=%s' % factor], env=env,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        master = xmlrpc.client.ServerProxy(env['ROS_MASTER_URI'])
+        pid = None
+        try:
+            deadline = time.monotonic() + 30
+            while time.monotonic() < deadline:
+                try:
+                    pubs = dict(master.getSystemState('/test')[2][0])
+                    if '/turtle%d/pose' % (count - 1) in pubs and '/clock' in pubs:
+                        code, _, uri = master.lookupNode('/test', '/turtlesim')
+                        pid = xmlrpc.client.ServerProxy(uri).getPid('/test')[2]
+                        break
+                except (OSError, xmlrpc.client.Error, KeyError, IndexError):
+                    pass
+                time.sleep(0.2)
+            self.assertIsNotNone(pid, 'the simulator did not come up')
+            time.sleep(2.0)                   # let it run flat out, driven, for a while
+            self.assertTrue(alive(pid))
+            t0 = time.monotonic()
+            proc.send_signal(signal.SIGINT)
+            while alive(pid) and time.monotonic() - t0 < 20:
+                time.sleep(0.05)
+            took = time.monotonic() - t0
+            self.assertFalse(alive(pid), 'simulator still running 20 s after SIGINT')
+            self.assertLess(took, 5.0, 'simulator took %.1f s to stop' % took)
+            proc.wait(timeout=20)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+            if pid and alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+    def test_sigint_flat_out_with_ten_turtles(self):
+        self.run_and_interrupt(10, 0.0)
+
+    def test_sigint_at_real_time(self):
+        self.run_and_interrupt(4, 1.0)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_shutdown')
+    rostest.rosrun('headless_turtlesim', 'shutdown', Shutdown)

@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""rostest: /clock at the asked real-time factor, sim-time command timeout, ~spawn and ~random_spawn."""
+import time
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from rosgraph_msgs.msg import Clock
+from turtlesim.msg import Pose
+
+W = 11.088889122009277
+FACTOR = 10.0
+
+
+class SimTime(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.wait_for_message('/clock', Clock, timeout=20)
+
+    def test_clock_advances_at_the_factor(self):
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        time.sleep(3.0)
+        rtf = (rospy.get_time() - t0) / (time.monotonic() - t0w)
+        self.assertGreater(rtf, 0.7 * FACTOR)
+        self.assertLess(rtf, 1.2 * FACTOR)
+        c = rospy.wait_for_message('/clock', Clock, timeout=5).clock
+        self.assertEqual(c.nsecs % 16000000, 0)        # whole 16 ms steps
+
+    def test_start_up_turtles(self):
+        p = rospy.wait_for_message('/leader/pose', Pose, timeout=5)
+        self.assertAlmostEqual(p.x, 1.0, places=5)
+        self.assertAlmostEqual(p.y, 2.0, places=5)
+        self.assertAlmostEqual(p.theta, 0.5, places=6)
+        for k in range(3):
+            p = rospy.wait_for_message('/turtle%d/pose' % k, Pose, timeout=5)
+            self.assertTrue(1.0 <= p.x <= W - 1.0 and 1.0 <= p.y <= W - 1.0)
+        topics = [t for t, _ in rospy.get_published_topics()]
+        self.assertNotIn('/turtle3/pose', topics)
+
+    def test_timeout_counts_simulated_time(self):
+        seen = []
+        sub = rospy.Subscriber('/turtle0/pose', Pose,
+                               lambda m: seen.append((time.monotonic(), rospy.get_time(), m.linear_velocity)))
+        pub = rospy.Publisher('/turtle0/cmd_vel', Twist, queue_size=1)
+        deadline = time.monotonic() + 5
+        while pub.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        time.sleep(0.2)
+        tw = Twist()
+        tw.linear.x = 0.5
+        pub.publish(tw)
+        time.sleep(1.0)                        # 10 simulated seconds
+        sub.unregister()
+        moving = [(w, s) for w, s, v in seen if v > 0]
+        self.assertTrue(moving, 'the command never moved the turtle')
+        wall = moving[-1][0] - moving[0][0]
+        sim = moving[-1][1] - moving[0][1]
+        self.assertLess(wall, 0.4)             # 1 s of simulated time is 0.1 s here
+        self.assertGreater(sim, 0.7)
+        self.assertLess(sim, 1.3)
+        self.assertEqual(seen[-1][2], 0.0)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_sim_time')
+    rostest.rosrun('headless_turtlesim', 'sim_time', SimTime)
