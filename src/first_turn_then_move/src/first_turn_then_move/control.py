@@ -11,12 +11,12 @@ STOP = 'stop'
 DEFAULTS = dict(
     max_linear=0.5,        # m/s
     max_angular=1.5,       # rad/s
-    linear_gain=1.0,       # 1/s: v = linear_gain * distance (then capped)
+    linear_gain=3.0,       # 1/s: v = linear_gain * distance (then capped)
     angular_gain=4.0,      # 1/s: w = angular_gain * heading error (then capped)
     angle_tolerance=0.05,  # rad: TURN -> DRIVE below this heading error
     reorient_angle=0.35,   # rad: DRIVE -> TURN above this heading error (hysteresis)
-    goal_tolerance=0.05,   # m: -> STOP within this distance
-    goal_margin=0.05,      # m: STOP -> TURN only beyond goal_tolerance + goal_margin
+    goal_tolerance=0.01,   # m: -> STOP within this distance
+    goal_margin=0.005,     # m: STOP -> TURN only beyond goal_tolerance + goal_margin
 )
 
 

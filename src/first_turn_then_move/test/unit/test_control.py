@@ -117,9 +117,10 @@ def test_hysteresis():
     ctrl.step(0, 0, 0.01, 5, 0)
     assert ctrl.mode == DRIVE
     # Stop at the goal; a goal that moves less than the margin does not restart it.
-    assert ctrl.step(4.97, 0, 0, 5, 0) == (0.0, 0.0) and ctrl.mode == STOP
-    assert ctrl.step(4.92, 0, 0, 5, 0) == (0.0, 0.0) and ctrl.mode == STOP
-    ctrl.step(4.8, 0, 0, 5, 0)
+    tol, margin = ctrl.goal_tolerance, ctrl.goal_margin
+    assert ctrl.step(5 - 0.5 * tol, 0, 0, 5, 0) == (0.0, 0.0) and ctrl.mode == STOP
+    assert ctrl.step(5 - tol - 0.5 * margin, 0, 0, 5, 0) == (0.0, 0.0) and ctrl.mode == STOP
+    ctrl.step(5 - 2 * (tol + margin), 0, 0, 5, 0)
     assert ctrl.mode != STOP
 
 
