@@ -20,7 +20,7 @@ PYSRC   := $(shell find $(PKGDIRS) bench tools -name '*.py' -not -path '*/build/
 OUT     := $(WS)/out
 JOBS    ?= 2
 
-.PHONY: all deps build test unit lint rostest demo bench clean
+.PHONY: all deps build test unit lint rostest demo bench bags pictures clean
 all: build
 
 deps:
@@ -55,6 +55,13 @@ demo: build
 
 bench: build
 	$(ROSENV); for b in bench/*.py; do echo "== $$b"; $(PY) $$b; done
+
+# Re-record the series bags with the real nodes (rosbag_tests/bags), then redraw their pictures.
+bags: build
+	tools/record_series.sh
+
+pictures: build
+	$(ROSENV); for b in rosbag_tests/bags/series*.bag; do rosrun rosbag_tests plot_bag $$b $${b%.bag}.png; done
 
 clean:
 	rm -rf build devel install out

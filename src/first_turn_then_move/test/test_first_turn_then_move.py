@@ -120,7 +120,7 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
         self.assertAlmostEqual(c[1], self.max_linear)     # 8 m away: saturates at the cap
         self.assertCapped(self.feed.since(t0))
         # At the goal: stop.
-        self.feed.pose = (1.0, 8.98, math.pi / 2)
+        self.feed.pose = (1.0, 8.995, math.pi / 2)   # inside the default goal_tolerance (0.01 m)
         self.assertIsNotNone(self.feed.wait_for(lambda v, w: v == 0.0 and w == 0.0), 'no stop')
 
     def _check_stale(self, which):

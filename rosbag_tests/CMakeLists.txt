@@ -1,0 +1,18 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(rosbag_tests)
+
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS scripts/plot_bag DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY bags DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  foreach(series 1 2 3)
+    add_rostest(test/replay.test ARGS series:=${series})
+    add_rostest(test/outcome.test ARGS series:=${series})
+    add_rostest(test/live.test ARGS series:=${series})
+  endforeach()
+endif()

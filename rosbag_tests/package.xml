@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>rosbag_tests</name>
+  <version>0.1.0</version>
+  <description>
+    Recorded bags of the report's three test series (real output of the real nodes), and the
+    rostests that replay them into a live formation_stabilization node, check their outcome,
+    and run each series live; plus a tool that draws a bag's trajectories as a PNG.
+  </description>
+  <maintainer email="formation@example.org">Formation workspace maintainers</maintainer>
+  <license>BSD</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>formation_stabilization</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+</package>
