@@ -26,11 +26,13 @@
 
   <node pkg="formation_stabilization" type="formation_stabilization_node" name="formation_stabilization"
         output="screen" respawn="$(arg respawn)">
+    <!-- turtlesim's world; a config that sets its own workspace overrides it -->
+    <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
   </node>
 
-  <node pkg="formation_stabilization" type="spawn_agents" name="spawn_agents" output="screen">
+  <node pkg="formation_stabilization" type="spawn_agents" name="spawn_agents" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>

@@ -86,4 +86,9 @@ CASES = [
     ('formation non-finite', _line_rows([[0, 0], [1, NAN], [2, 2], [3, 3]]), '~formations/line'),
     ('formation not planar', _line_rows([[0, 0, 0], [1, 1, 1], [2, 2, 2], [3, 3, 3]]), '~formations/line'),
     ('formations empty', setter('formations', {}), '~formations'),
+    ('workspace wrong length', setter('workspace', [0.0, 0.0, 11.0]), '~workspace'),
+    ('workspace inverted', setter('workspace', [5.0, 0.0, 1.0, 11.0]), '~workspace'),
+    ('workspace non-finite', setter('workspace', [0.0, 0.0, NAN, 11.0]), '~workspace'),
+    ('stale_timeout zero', setter('stale_timeout', 0.0), '~stale_timeout'),
+    ('frame_id empty', setter('frame_id', ''), '~frame_id'),
 ]

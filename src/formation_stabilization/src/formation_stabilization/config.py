@@ -12,7 +12,7 @@ import numpy as np
 from . import algorithm
 
 DEFAULTS = {'h': 0.25, 'theta': 0.0, 'rate': 10.0, 'reached_tolerance': 0.1,
-            'stale_timeout': 2.0, 'frame_id': 'world'}
+            'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None}
 REQUIRED = ('agents', 'adjacency', 'formations', 'formation')
 _NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
 
@@ -38,6 +38,7 @@ class Config:
     reached_tolerance: float = DEFAULTS['reached_tolerance']
     stale_timeout: float = DEFAULTS['stale_timeout']
     frame_id: str = DEFAULTS['frame_id']
+    workspace: tuple = None           # (xmin, ymin, xmax, ymax) or None
     anchors: list = field(default_factory=list)
 
     @property
@@ -161,8 +162,15 @@ def from_params(params, dim=None):
     frame = get['frame_id']
     if not isinstance(frame, str) or not frame:
         raise ConfigError('frame_id', 'must be a non-empty string, got %r' % (frame,))
+    ws = get['workspace']
+    if ws is not None:
+        if not isinstance(ws, (list, tuple)) or len(ws) != 4:
+            raise ConfigError('workspace', 'must be [xmin, ymin, xmax, ymax], got %r' % (ws,))
+        ws = tuple(number('workspace', v) for v in ws)
+        if not (ws[0] < ws[2] and ws[1] < ws[3]):
+            raise ConfigError('workspace', 'needs xmin < xmax and ymin < ymax, got %r' % (list(ws),))
     return Config(
-        agents=agents, adjacency=a, formations=shapes, formation=active,
+        agents=agents, workspace=ws, adjacency=a, formations=shapes, formation=active,
         h=number('h', get['h'], 0.0, 1.0),
         theta=number('theta', get['theta']),
         rate=number('rate', get['rate'], 0.0),

@@ -11,6 +11,8 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
     ~reached_tolerance shape error (m) under which, held for 1 s, the formation is reached (0.1)
     ~stale_timeout     seconds without a pose after which an agent counts as silent (2.0)
     ~frame_id          frame of robot_pose and goal (world)
+    ~workspace         [xmin, ymin, xmax, ymax] of the arena (none): a pose outside it is ignored
+                       (a localization fault), a goal outside it is clamped into it
 
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
 (geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped).
@@ -70,6 +72,11 @@ class FormationNode:
         name = self.cfg.agents[i]
         if not (math.isfinite(p.x) and math.isfinite(p.y)):
             rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose with a non-finite position (%r, %r)' % (name, p.x, p.y))
+            return
+        ws = self.cfg.workspace
+        if ws is not None and not (ws[0] <= p.x <= ws[2] and ws[1] <= p.y <= ws[3]):
+            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose (%.3f, %.3f): outside the workspace %s'
+                                   % (name, p.x, p.y, list(ws)))
             return
         if msg.header.frame_id != self.cfg.frame_id:
             rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose in frame %r: expected %r'
@@ -142,6 +149,8 @@ class FormationNode:
                 self.holding = True
             p = self.positions.copy()
             goals = algorithm.update(p, self.a, self.b, self.cfg.h, self.r)
+            if self.cfg.workspace is not None:
+                goals = self._clamp(goals)
             err = algorithm.shape_error(p, self.z, self.r)
             if self.started is None:
                 self.started = now
@@ -158,6 +167,17 @@ class FormationNode:
         if time.monotonic() - self.last_progress >= 1.0:  # about once a second of wall time
             self.last_progress = time.monotonic()
             rospy.loginfo("formation '%s': shape error %.3f m at t=%.1f s" % (name, err, now.to_sec()))
+
+    def _clamp(self, goals):
+        xmin, ymin, xmax, ymax = self.cfg.workspace
+        clamped = goals.copy()
+        clamped[:, 0] = clamped[:, 0].clip(xmin, xmax)
+        clamped[:, 1] = clamped[:, 1].clip(ymin, ymax)
+        moved = [self.cfg.agents[i] for i in np.flatnonzero((clamped != goals).any(axis=1))]
+        if moved:
+            rospy.logwarn_throttle(5.0, 'goals of %s lie outside the workspace %s: clamped (the formation does '
+                                   'not fit there)' % (', '.join(moved), list(self.cfg.workspace)))
+        return clamped
 
     def _track_reached(self, now, err):
         if err >= self.cfg.reached_tolerance:

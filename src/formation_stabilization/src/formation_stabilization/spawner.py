@@ -1,7 +1,12 @@
-"""The spawn_agents node: puts every configured agent into the simulator at a seeded random pose.
+"""The spawn_agents node: puts every configured agent into the simulator at a seeded random pose,
+and puts them back if the simulator restarts.
 
 It works with any turtlesim-compatible simulator (headless_turtlesim or the real turtlesim): it
-removes turtlesim's default ``turtle1`` and calls ``spawn`` once per agent, then exits.
+removes turtlesim's default ``turtle1`` and calls ``spawn`` once per agent. It then watches the
+agents' poses: when one agent's has not arrived for ``~restart_after`` wall seconds while the simulator
+offers ``spawn`` again (a respawned simulator has none of them but turtle1), it spawns them
+again where they last were. A spawn that fails (a name the simulator refuses, say) is fatal:
+with required="true" in the launch file the whole launch stops with the reason.
 
 Private parameters:
     ~agents          list of names (required; the launch files pass the formation config's)
@@ -9,44 +14,97 @@ Private parameters:
     ~margin          float, distance kept from the walls, m (1.0)
     ~min_separation  float, minimum distance between two spawned turtles, m (1.0)
     ~timeout         float, wall seconds to wait for the simulator's services (30.0)
+    ~restart_after   float, wall seconds without any agent's pose that mean a restart (2.0)
 """
 import sys
+import threading
+import time
 
 import rospy
+from turtlesim.msg import Pose
 from turtlesim.srv import Kill, Spawn
 
 from formation_stabilization.launching import spawn_poses
 
 
+def fatal(msg):
+    rospy.logfatal('spawn_agents: ' + msg)
+    sys.exit(1)
+
+
+class Spawner:
+    def __init__(self, agents, poses, timeout):
+        self.agents = agents
+        self.last = dict(zip(agents, poses))     # name -> (x, y, theta), updated from poses
+        self.seen = dict.fromkeys(agents, time.monotonic())   # wall time of each agent's last pose
+        self.lock = threading.Lock()
+        self.timeout = timeout
+        for name in agents:
+            rospy.Subscriber('%s/pose' % name, Pose, self._on_pose, name, queue_size=1)
+
+    def _on_pose(self, msg, name):
+        with self.lock:
+            self.last[name] = (msg.x, msg.y, msg.theta)
+            self.seen[name] = time.monotonic()
+
+    def spawn(self, names, strict):
+        """Spawns ``names`` at their last poses. ``strict``: a refusal is fatal (start-up)."""
+        try:
+            rospy.wait_for_service('spawn', timeout=self.timeout)
+            rospy.wait_for_service('kill', timeout=self.timeout)
+        except rospy.ROSException:
+            fatal('no simulator: services spawn and kill not offered within %.0f s' % self.timeout)
+        spawn, kill = rospy.ServiceProxy('spawn', Spawn), rospy.ServiceProxy('kill', Kill)
+        if 'turtle1' in names or 'turtle1' not in self.agents:
+            try:
+                kill('turtle1')   # turtlesim's default turtle (absent when told ~spawn or ~random_spawn)
+            except rospy.ServiceException:
+                pass
+        with self.lock:
+            poses = [self.last[a] for a in names]
+        for name, (x, y, theta) in zip(names, poses):
+            try:
+                spawn(x, y, theta, name)
+            except rospy.ServiceException as e:
+                if strict:
+                    fatal('the simulator refused to spawn agent %r of the configuration: %s' % (name, e))
+                rospy.logerr('spawn_agents: could not spawn %s again: %s' % (name, e))
+                continue
+            rospy.loginfo('spawned %s at x=%.3f y=%.3f theta=%.3f' % (name, x, y, theta))
+        with self.lock:
+            now = time.monotonic()
+            self.seen.update((a, now) for a in names)
+
+    def watch(self, restart_after):
+        """Spawns agents again when the simulator came back without them."""
+        while not rospy.is_shutdown():
+            time.sleep(0.2)
+            with self.lock:
+                now = time.monotonic()
+                silent = [a for a in self.agents if now - self.seen[a] >= restart_after]
+            if not silent:
+                continue
+            try:
+                rospy.wait_for_service('spawn', timeout=0.5)
+            except rospy.ROSException:
+                continue                  # no simulator (yet): nothing to do
+            rospy.logwarn('spawn_agents: no pose from %s for %.1f s while the simulator is up (it restarted, '
+                          'or they were killed): spawning them where they last were'
+                          % (', '.join(silent), restart_after))
+            self.spawn(silent, strict=False)
+
+
 def main():
-    """Spawns the agents and exits (0 on success)."""
+    """Spawns the agents, then watches for a simulator restart until shutdown."""
     rospy.init_node('spawn_agents')
     agents = rospy.get_param('~agents', None)
     if not isinstance(agents, list) or not agents or not all(isinstance(a, str) for a in agents):
-        rospy.logfatal('spawn_agents: ~agents must be a non-empty list of names, got %r' % (agents,))
-        sys.exit(1)
+        fatal('~agents must be a non-empty list of names, got %r' % (agents,))
     seed = rospy.get_param('~seed', 0)
     if not isinstance(seed, int) or isinstance(seed, bool):
-        rospy.logfatal('spawn_agents: ~seed must be an integer, got %r' % (seed,))
-        sys.exit(1)
-    timeout = float(rospy.get_param('~timeout', 30.0))
-    try:
-        rospy.wait_for_service('spawn', timeout=timeout)
-        rospy.wait_for_service('kill', timeout=timeout)
-    except rospy.ROSException:
-        rospy.logfatal('spawn_agents: no simulator: services spawn and kill not offered within %.0f s' % timeout)
-        sys.exit(1)
-    spawn, kill = rospy.ServiceProxy('spawn', Spawn), rospy.ServiceProxy('kill', Kill)
-    try:
-        kill('turtle1')            # turtlesim's default turtle (absent when the simulator was told ~spawn)
-    except rospy.ServiceException:
-        pass
+        fatal('~seed must be an integer, got %r' % (seed,))
     poses = spawn_poses(len(agents), seed, margin=float(rospy.get_param('~margin', 1.0)),
                         min_separation=float(rospy.get_param('~min_separation', 1.0)))
-    for name, (x, y, theta) in zip(agents, poses):
-        try:
-            spawn(x, y, theta, name)
-        except rospy.ServiceException as e:
-            rospy.logerr('spawn_agents: could not spawn %s: %s' % (name, e))
-            sys.exit(1)
-        rospy.loginfo('spawned %s at x=%.3f y=%.3f theta=%.3f' % (name, x, y, theta))
+    sp = Spawner(agents, poses, float(rospy.get_param('~timeout', 30.0)))
+    sp.spawn(agents, strict=True)
+    sp.watch(float(rospy.get_param('~restart_after', 2.0)))

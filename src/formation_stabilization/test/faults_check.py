@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""rostest: the formation node ignores bad poses (non-finite, outside the workspace, wrong
+frame, stamps going backwards) with a warning, clamps goals into the workspace, stops its goals
+and names the agent when one goes silent, and resumes when it speaks again."""
+import math
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped
+from rosgraph_msgs.msg import Log
+
+from formation_stabilization import algorithm
+
+AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
+A = (np.ones((4, 4)) - np.eye(4)) / 3
+SQUARE = np.array([[0, 0], [0, 3], [3, 3], [3, 0]], float)
+
+
+class Faults(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.lock = threading.Lock()
+        cls.positions = np.array([[1.0, 2.0], [8.5, 1.5], [6.0, 9.0], [2.5, 7.0]])
+        cls.silent = set()
+        cls.goals, cls.goal_times, cls.logs = {}, {}, []
+        for i, a in enumerate(AGENTS):
+            rospy.Subscriber('/%s/goal' % a, PoseStamped, cls._on_goal, i)
+        rospy.Subscriber('/rosout', Log, lambda m: cls.logs.append(m.msg))
+        cls.pubs = [rospy.Publisher('/%s/robot_pose' % a, PoseStamped, queue_size=10) for a in AGENTS]
+        cls.timer = rospy.Timer(rospy.Duration(0.05), cls._publish)
+
+    @classmethod
+    def _on_goal(cls, msg, i):
+        with cls.lock:
+            cls.goals[i] = (msg.pose.position.x, msg.pose.position.y)
+            cls.goal_times[i] = time.monotonic()
+
+    @classmethod
+    def pose(cls, x, y, frame='world', stamp=None):
+        m = PoseStamped()
+        m.header.stamp = stamp or rospy.Time.now()
+        m.header.frame_id = frame
+        m.pose.position.x, m.pose.position.y = x, y
+        m.pose.orientation.w = 1.0
+        return m
+
+    @classmethod
+    def _publish(cls, _event):
+        with cls.lock:
+            pos, silent = cls.positions.copy(), set(cls.silent)
+        for i, pub in enumerate(cls.pubs):
+            if AGENTS[i] not in silent:
+                pub.publish(cls.pose(*pos[i]))
+
+    def expect(self):
+        with self.lock:
+            p = self.positions.copy()
+        return algorithm.update(p, A, algorithm.b_matrix(A, SQUARE), 0.25)
+
+    def wait_goals(self, expect, timeout=5.0):
+        deadline = time.monotonic() + timeout
+        worst = float('inf')
+        while time.monotonic() < deadline:
+            with self.lock:
+                if len(self.goals) == 4:
+                    worst = max(math.hypot(self.goals[i][0] - expect[i][0], self.goals[i][1] - expect[i][1])
+                                for i in range(4))
+            if worst < 1e-9:
+                return worst
+            time.sleep(0.05)
+        return worst
+
+    def wait_log(self, *words, timeout=5.0):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if any(all(w in m for w in words) for m in list(self.logs)):
+                return True
+            time.sleep(0.05)
+        return False
+
+    def test_1_bad_poses_are_ignored(self):
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+        pub = self.pubs[0]
+        bad = [self.pose(float('nan'), 1.0), self.pose(1.0, float('inf')), self.pose(20.0, 3.0),
+               self.pose(-0.5, 3.0), self.pose(4.0, 4.0, frame='map')]
+        for _ in range(5):
+            for m in bad:
+                pub.publish(m)
+            time.sleep(0.02)
+        self.assertLess(self.wait_goals(self.expect()), 1e-9, 'a bad pose reached the goals')
+        self.assertTrue(self.wait_log('non-finite'))
+        self.assertTrue(self.wait_log('outside the workspace'))
+        self.assertTrue(self.wait_log("frame 'map'"))
+
+    def test_2_stamp_going_backwards_is_taken_with_a_warning(self):
+        old = rospy.Time.now() - rospy.Duration(30.0)
+        self.pubs[1].publish(self.pose(8.5, 1.5, stamp=old))
+        self.assertTrue(self.wait_log('went backwards'))
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+
+    def test_3_goals_are_clamped_into_the_workspace(self):
+        with self.lock:
+            Faults.positions = np.array([[0.2, 0.2], [0.3, 0.4], [0.5, 0.3], [0.4, 0.2]])
+        expect = self.expect()
+        self.assertTrue((expect < 0).any(), 'the test positions should push a goal out')
+        self.assertLess(self.wait_goals(expect.clip(0.0, 11.088889)), 1e-9)
+        self.assertTrue(self.wait_log('outside the workspace', 'clamped'))
+        with self.lock:
+            Faults.positions = np.array([[1.0, 2.0], [8.5, 1.5], [6.0, 9.0], [2.5, 7.0]])
+
+    def test_4_silent_agent_stops_goals_and_is_named(self):
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+        with self.lock:
+            Faults.silent = {'turtle2'}
+        time.sleep(1.0 + 1.0)   # stale_timeout 1 s, then some
+        with self.lock:
+            last = max(self.goal_times.values())
+        time.sleep(0.5)
+        with self.lock:
+            self.assertEqual(max(self.goal_times.values()), last, 'goals still published with turtle2 silent')
+        self.assertTrue(self.wait_log('turtle2', 'goals stopped'))
+        with self.lock:
+            Faults.silent = set()
+            self.goals.clear()
+        t = time.monotonic()
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+        with self.lock:
+            self.assertGreater(min(self.goal_times.values()), t, 'goals did not resume')
+
+
+if __name__ == '__main__':
+    rospy.init_node('formation_faults_check')
+    rostest.rosrun('formation_stabilization', 'formation_faults', Faults)
