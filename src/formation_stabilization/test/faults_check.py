@@ -29,9 +29,12 @@ class Faults(unittest.TestCase):
         cls.goals, cls.goal_times, cls.logs = {}, {}, []
         for i, a in enumerate(AGENTS):
             rospy.Subscriber('/%s/goal' % a, PoseStamped, cls._on_goal, i)
-        rospy.Subscriber('/rosout', Log, lambda m: cls.logs.append(m.msg))
+        cls.rosout = rospy.Subscriber('/rosout', Log, lambda m: cls.logs.append(m.msg))
         cls.pubs = [rospy.Publisher('/%s/robot_pose' % a, PoseStamped, queue_size=10) for a in AGENTS]
         cls.timer = rospy.Timer(rospy.Duration(0.05), cls._publish)
+        deadline = time.monotonic() + 10.0   # the node's log reaches us only once connected
+        while cls.rosout.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
 
     @classmethod
     def _on_goal(cls, msg, i):
