@@ -11,7 +11,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
-  nodes/scenario
+  nodes/scenario nodes/lossy_relay
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -25,5 +25,9 @@ if(CATKIN_ENABLE_TESTING)
     foreach(seed 1 2 3)
       add_rostest(test/e2e.test ARGS formation:=${formation} seed:=${seed})
     endforeach()
+  endforeach()
+  # lost and late poses (partial asynchrony): still the formation
+  foreach(seed 1 2 3)
+    add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
 endif()

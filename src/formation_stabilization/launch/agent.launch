@@ -1,10 +1,25 @@
 <launch>
   <!-- The robot-side nodes of one agent, in its namespace: pose_conv turns the simulator's (or
-       the localization's) pose into robot_pose, first_turn_then_move drives to the goal. -->
+       the localization's) pose into robot_pose, first_turn_then_move drives to the goal.
+       lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers. -->
   <arg name="agent"/>
   <arg name="respawn" default="false"/>
+  <arg name="lossy" default="false"/>
+  <arg name="drop" default="0.2"/>
+  <arg name="max_delay" default="0.3"/>
+  <arg name="seed" default="0"/>
   <group ns="$(arg agent)">
-    <node pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)"/>
+    <node pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+      <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
+    </node>
+    <node if="$(arg lossy)" pkg="formation_stabilization" type="lossy_relay" name="lossy_relay"
+          respawn="$(arg respawn)">
+      <remap from="in" to="robot_pose_sent"/>
+      <remap from="out" to="robot_pose"/>
+      <param name="drop" value="$(arg drop)"/>
+      <param name="max_delay" value="$(arg max_delay)"/>
+      <param name="seed" value="$(arg seed)"/>
+    </node>
     <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
           respawn="$(arg respawn)"/>
   </group>

@@ -12,6 +12,9 @@
   <arg name="sim" default="headless"/>      <!-- headless | turtlesim (the real one, where installed) -->
   <arg name="snapshot_path" default="$(env HOME)/.ros/formation.png"/>
   <arg name="respawn" default="false"/>
+  <arg name="lossy" default="false"/>        <!-- drop and delay robot poses (lossy_relay) -->
+  <arg name="drop" default="0.2"/>
+  <arg name="max_delay" default="0.3"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -39,7 +42,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn)"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed)"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
         args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel)|/formation_stabilization/shape_error|/scenario/events'"/>
