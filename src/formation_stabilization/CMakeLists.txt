@@ -20,6 +20,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/node.test)
   add_rostest(test/faults.test)
+  add_rostest(test/respawn.test)
   # square.launch and line.launch end to end, accelerated, from three seeds each
   foreach(formation square line)
     foreach(seed 1 2 3)

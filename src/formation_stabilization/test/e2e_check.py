@@ -13,48 +13,59 @@ from formation_stabilization import algorithm
 from formation_stabilization.launching import WORLD
 
 
-class EndToEnd(unittest.TestCase):
-    def test_formation_reached_inside_the_world(self):
-        fs = '/formation_stabilization'
-        deadline = time.monotonic() + rospy.get_param('~wall_limit', 120.0)
-        while not rospy.has_param(fs + '/agents'):
-            self.assertLess(time.monotonic(), deadline, 'no formation node parameters')
-            time.sleep(0.1)
-        agents = rospy.get_param(fs + '/agents')
-        name = rospy.get_param('~formation')
-        z = np.array(rospy.get_param(fs + '/formations/' + name), float)
-        r = algorithm.rotation_2d(rospy.get_param(fs + '/theta', 0.0))
-        tol = rospy.get_param(fs + '/reached_tolerance', 0.1)
-        bound = rospy.get_param('~bound')
-        last, touched = {}, []
+def wait_formation(case, name, wall_limit, bound=None):
+    """Watches the simulator's poses until the turtles hold formation ``name`` (shape error under
+    the tolerance for 1 s of ROS time); fails ``case`` past ``bound`` simulated seconds or the
+    wall-clock limit. Returns (simulated seconds taken, turtles that touched a wall)."""
+    fs = '/formation_stabilization'
+    deadline = time.monotonic() + wall_limit
+    while not rospy.has_param(fs + '/agents'):
+        case.assertLess(time.monotonic(), deadline, 'no formation node parameters')
+        time.sleep(0.1)
+    agents = rospy.get_param(fs + '/agents')
+    z = np.array(rospy.get_param(fs + '/formations/' + name), float)
+    r = algorithm.rotation_2d(rospy.get_param(fs + '/theta', 0.0))
+    tol = rospy.get_param(fs + '/reached_tolerance', 0.1)
+    last, touched = {}, []
 
-        def on_pose(msg, i):
-            last[i] = (msg.x, msg.y)
-            if not (0.0 < msg.x < WORLD and 0.0 < msg.y < WORLD):
-                touched.append((agents[i], msg.x, msg.y))
-        subs = [rospy.Subscriber('/%s/pose' % a, Pose, on_pose, i) for i, a in enumerate(agents)]
-        t0 = below = None
-        err = float('inf')
+    def on_pose(msg, i):
+        last[i] = (msg.x, msg.y)
+        if not (0.0 < msg.x < WORLD and 0.0 < msg.y < WORLD):
+            touched.append((agents[i], msg.x, msg.y))
+    subs = [rospy.Subscriber('/%s/pose' % a, Pose, on_pose, i) for i, a in enumerate(agents)]
+    t0 = below = None
+    err = float('inf')
+    try:
         while time.monotonic() < deadline:
             time.sleep(0.01)
             if len(last) < len(agents):
                 continue
             now = rospy.get_time()
-            t0 = now if t0 is None else t0
+            if t0 is None or now < t0:          # first poses, or the clock restarted
+                t0, below = now, None
             err = algorithm.shape_error(np.array([last[i] for i in range(len(agents))]), z, r)
             if err < tol:
                 below = now if below is None else below
                 if now - below >= 1.0:
-                    break
+                    rospy.loginfo('%s reached after %.1f s simulated (shape error %.3f m)' % (name, below - t0, err))
+                    return below - t0, touched
             else:
                 below = None
-            self.assertLess(now - t0, bound, 'not reached within %.0f s simulated (shape error %.3f)' % (bound, err))
-        else:
-            self.fail('not reached within the wall-clock limit (shape error %.3f, poses from %d turtles)'
-                      % (err, len(last)))
-        rospy.loginfo('%s reached after %.1f s simulated (shape error %.3f m)' % (name, below - t0, err))
+            if bound is not None:
+                case.assertLess(now - t0, bound, 'not reached within %.0f s simulated (shape error %.3f)'
+                                % (bound, err))
+        case.fail('not reached within the wall-clock limit (shape error %.3f, poses from %d turtles)'
+                  % (err, len(last)))
+    finally:
+        for s in subs:
+            s.unregister()
+
+
+class EndToEnd(unittest.TestCase):
+    def test_formation_reached_inside_the_world(self):
+        _, touched = wait_formation(self, rospy.get_param('~formation'), rospy.get_param('~wall_limit', 120.0),
+                                    rospy.get_param('~bound'))
         self.assertEqual(touched, [], 'a turtle touched a wall')
-        del subs
 
 
 if __name__ == '__main__':
