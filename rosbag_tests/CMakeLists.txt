@@ -10,6 +10,7 @@ install(DIRECTORY bags DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  add_rostest(test/recording.test)
   foreach(series 1 2 3)
     add_rostest(test/replay.test ARGS series:=${series})
     add_rostest(test/outcome.test ARGS series:=${series})

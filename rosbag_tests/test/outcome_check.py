@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest: the recorded bag of one series shows its outcome (rosbag_tests.outcomes.check)."""
+import subprocess
 import unittest
 
 import rospy
@@ -13,6 +14,11 @@ class Outcome(unittest.TestCase):
     def test_outcome(self):
         bag = SeriesBag(rospy.get_param('~bag'))
         self.assertEqual(check(bag), [])
+
+    def test_bag_is_complete(self):
+        path = rospy.get_param('~bag')
+        r = subprocess.run(['rosbag', 'check', path], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
 
 
 if __name__ == '__main__':
