@@ -7,19 +7,10 @@ master the user already runs, and stops everything it started.
 """
 import argparse
 import os
-import signal
-import socket
-import subprocess
 import sys
 import time
 
-
-def free_port():
-    s = socket.socket()
-    s.bind(('127.0.0.1', 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+from formation_stabilization.launching import start_roslaunch, stop_roslaunch, wait_for_launch
 
 
 def main():
@@ -33,15 +24,12 @@ def main():
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     png = os.path.join(out, os.path.splitext(args.launch)[0] + '.png')
-    env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port())
-    os.environ.update(env)
-    launch = subprocess.Popen(['roslaunch', '--disable-title', 'formation_stabilization', args.launch,
-                               'seed:=%d' % args.seed, 'real_time_factor:=%g' % args.real_time_factor,
-                               'snapshot_path:=%s' % png], env=env, start_new_session=True)
+    launch = start_roslaunch(['formation_stabilization', args.launch, 'seed:=%d' % args.seed,
+                              'real_time_factor:=%g' % args.real_time_factor, 'snapshot_path:=%s' % png])
     try:
         return watch(launch, png, args.wall_limit)
     finally:
-        stop(launch)
+        stop_roslaunch(launch)
 
 
 def watch(launch, png, wall_limit):
@@ -49,15 +37,10 @@ def watch(launch, png, wall_limit):
     from std_msgs.msg import Float64
     from std_srvs.srv import Trigger
     deadline = time.monotonic() + wall_limit
-    while True:  # the master comes up with roslaunch
-        try:
-            rospy.init_node('demo_watch', disable_signals=True)
-            break
-        except Exception:  # master not up yet
-            if time.monotonic() > deadline or launch.poll() is not None:
-                print('demo: roslaunch did not come up', file=sys.stderr)
-                return 1
-            time.sleep(0.2)
+    if not wait_for_launch(launch):
+        print('demo: roslaunch did not come up', file=sys.stderr)
+        return 1
+    rospy.init_node('demo_watch', disable_signals=True)
     tol = rospy.get_param('/formation_stabilization/reached_tolerance', 0.1)
     state = {'below': None, 'err': None}
 
@@ -78,16 +61,6 @@ def watch(launch, png, wall_limit):
     print('\ndemo: square reached at t=%.1f s simulated (shape error %.3f m); snapshot: %s (%s)\n'
           % (rospy.get_time(), state['err'], png, r.message))
     return 0 if r.success else 1
-
-
-def stop(launch):
-    if launch.poll() is None:
-        os.killpg(launch.pid, signal.SIGINT)
-        try:
-            launch.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
-            launch.wait()
 
 
 if __name__ == '__main__':

@@ -36,3 +36,59 @@ def agents_launch_xml(agents, agent_launch, args=()):
         lines.append('  </include>')
     lines.append('</launch>')
     return '\n'.join(lines) + '\n'
+
+
+def free_port():
+    """A TCP port free on the loopback interface now (for a private ROS master)."""
+    import socket
+    s = socket.socket()
+    s.bind(('127.0.0.1', 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def start_roslaunch(args, quiet=False):
+    """Starts ``roslaunch ARGS`` on a private master (a free port; roslaunch starts the master)
+    in a session of its own; returns the Popen. Sets ROS_MASTER_URI in this process too, so
+    that a rospy client here talks to that master."""
+    import os
+    import subprocess
+    os.environ['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % free_port()
+    out = subprocess.DEVNULL if quiet else None
+    return subprocess.Popen(['roslaunch', '--disable-title'] + list(args), start_new_session=True,
+                            stdout=out, stderr=out)
+
+
+def stop_roslaunch(proc, timeout=20.0):
+    """Ctrl-C to the whole launch (as a terminal does), then SIGKILL what is left."""
+    import os
+    import signal
+    import subprocess
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            pass
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
+def wait_for_launch(proc, param='/use_sim_time', timeout=60.0):
+    """Waits until the launch's master is up with its parameters loaded (``param`` set), so that
+    a rospy client initialised afterwards picks up /use_sim_time. False on timeout or exit."""
+    import time
+    import rosgraph
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            if rosgraph.Master('/wait_for_launch').hasParam(param):
+                return True
+        except Exception:  # master not up yet
+            pass
+        time.sleep(0.1)
+    return False

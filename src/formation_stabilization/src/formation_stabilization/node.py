@@ -17,6 +17,8 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
 (geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped).
 Publishes ~shape_error (std_msgs/Float64). Services ~set_formation, ~set_rotation.
+Sets ~started_at (ROS time of the first update with every agent's pose) and ~reached_in
+(seconds from then, or from the last formation change, to the formation held within tolerance).
 """
 import math
 import sys
@@ -154,6 +156,7 @@ class FormationNode:
             err = algorithm.shape_error(p, self.z, self.r)
             if self.started is None:
                 self.started = now
+                rospy.set_param('~started_at', now.to_sec())   # for benchmarks and tests
             self._track_reached(now, err)
             name = self.formation_name
         for i, pub in enumerate(self.goal_pubs):
@@ -187,6 +190,7 @@ class FormationNode:
             self.below_since = now
         if not self.reached and (now - self.below_since).to_sec() >= 1.0:
             self.reached = True
+            rospy.set_param('~reached_in', (self.below_since - self.started).to_sec())
             rospy.loginfo("formation '%s' reached in %.1f s (shape error %.3f m)"
                           % (self.formation_name, (self.below_since - self.started).to_sec(), err))
 

@@ -39,10 +39,13 @@ class Spawner:
         self.seen = dict.fromkeys(agents, time.monotonic())   # wall time of each agent's last pose
         self.lock = threading.Lock()
         self.timeout = timeout
+        self.tracking = False   # poses count only once our agents are in (not turtlesim's default turtle1)
         for name in agents:
             rospy.Subscriber('%s/pose' % name, Pose, self._on_pose, name, queue_size=1)
 
     def _on_pose(self, msg, name):
+        if not self.tracking:
+            return
         with self.lock:
             self.last[name] = (msg.x, msg.y, msg.theta)
             self.seen[name] = time.monotonic()
@@ -74,6 +77,7 @@ class Spawner:
         with self.lock:
             now = time.monotonic()
             self.seen.update((a, now) for a in names)
+            self.tracking = True
 
     def watch(self, restart_after):
         """Spawns agents again when the simulator came back without them."""

@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""Time to formation of square.launch (simulated seconds) over many seeds, against a lower bound:
+each turtle turning toward its final slot at max_angular, then driving straight to it at
+max_linear (first_turn_then_move.control.min_time_to_goal); the formation's time is bounded
+below by its slowest turtle.
+
+Run after `make build` and sourcing devel/setup.bash:
+    /usr/bin/python3 bench/time_to_formation.py [--seeds 20] [--launch square.launch] [--rtf 20]
+Time counts from the formation node's first update (~started_at: every agent's pose in) to the
+first moment the simulator's poses come under the shape-error tolerance and then stay there 1 s.
+"""
+import argparse
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from first_turn_then_move.control import DEFAULTS, min_time_to_goal
+from formation_stabilization import algorithm
+from formation_stabilization.launching import spawn_poses, start_roslaunch, stop_roslaunch, wait_for_launch
+
+
+def one_run(launch, seed, rtf, extra, wall_limit=120.0):
+    import rospy
+    from turtlesim.msg import Pose
+    proc = start_roslaunch(['formation_stabilization', launch, 'seed:=%d' % seed, 'real_time_factor:=%g' % rtf]
+                           + extra, quiet=True)
+    try:
+        deadline = time.monotonic() + wall_limit
+        if not wait_for_launch(proc):
+            return None
+        rospy.init_node('bench_ttf', anonymous=True, disable_signals=True)
+        fs = '/formation_stabilization'
+        while not rospy.has_param(fs + '/agents'):
+            time.sleep(0.1)
+        agents = rospy.get_param(fs + '/agents')
+        name = rospy.get_param(fs + '/formation')
+        z = np.array(rospy.get_param(fs + '/formations/' + name), float)
+        r = algorithm.rotation_2d(rospy.get_param(fs + '/theta', 0.0))
+        tol = rospy.get_param(fs + '/reached_tolerance', 0.1)
+        last = {}
+        subs = [rospy.Subscriber('/%s/pose' % a, Pose, lambda m, i=i: last.__setitem__(i, (m.x, m.y)))
+                for i, a in enumerate(agents)]
+        below = None
+        while time.monotonic() < deadline:
+            time.sleep(0.005)
+            if not rospy.has_param(fs + '/started_at') or len(last) < len(agents):
+                continue
+            p = np.array([last[i] for i in range(len(agents))])
+            now = rospy.get_time()
+            if algorithm.shape_error(p, z, r) < tol:
+                if below is None:
+                    below, final = now, p
+                elif now - below >= 1.0:
+                    break
+            else:
+                below = None
+        else:
+            return None
+        for s in subs:
+            s.unregister()
+        start = spawn_poses(len(agents), seed)
+        bound = max(min_time_to_goal(x, y, th, gx, gy, DEFAULTS['max_linear'], DEFAULTS['max_angular'])
+                    for (x, y, th), (gx, gy) in zip(start, final))
+        return below - rospy.get_param(fs + '/started_at'), bound
+    finally:
+        stop_roslaunch(proc)
+        import rospy
+        rospy.signal_shutdown('run done')
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--seeds', type=int, default=20)
+    ap.add_argument('--launch', default='square.launch')
+    ap.add_argument('--rtf', type=float, default=20.0)
+    ap.add_argument('extra', nargs='*', help='more roslaunch args, e.g. lossy:=true (formation.launch)')
+    args = ap.parse_args()
+    rows = []
+    for seed in range(args.seeds):
+        # one process per run: rospy cannot re-init a node in the same process
+        import subprocess
+        out = subprocess.run([sys.executable, __file__, '--one', str(seed), args.launch, str(args.rtf)] + args.extra,
+                             capture_output=True, text=True)
+        vals = (out.stdout.strip().splitlines() or [''])[-1].split()
+        if len(vals) != 2:
+            print('seed %d: not reached (%s)' % (seed, out.stderr.strip().splitlines()[-1:] or '?'))
+            rows.append(None)
+            continue
+        t, b = float(vals[0]), float(vals[1])
+        rows.append((t, b))
+        print('seed %2d: %.1f s simulated, lower bound %.1f s, ratio %.2f' % (seed, t, b, t / b), flush=True)
+    ok = [r for r in rows if r]
+    ratios = [t / b for t, b in ok]
+    if not ok:
+        return 1
+    print('\n| %s, %d seeds | median | worst |' % (args.launch, args.seeds))
+    print('|---|---|---|')
+    print('| time to formation (s, simulated) | %.1f | %.1f |' % (statistics.median(t for t, _ in ok), max(t for t, _ in ok)))
+    print('| lower bound (s) | %.1f | %.1f |' % (statistics.median(b for _, b in ok), max(b for _, b in ok)))
+    print('| ratio to the bound | %.2f | %.2f |' % (statistics.median(ratios), max(ratios)))
+    print('| not reached | %d | |' % (len(rows) - len(ok)))
+    return 0 if len(ok) == len(rows) else 1
+
+
+if __name__ == '__main__':
+    if len(sys.argv) > 1 and sys.argv[1] == '--one':
+        res = one_run(sys.argv[3], int(sys.argv[2]), float(sys.argv[4]), sys.argv[5:])
+        if res:
+            print('%.3f %.3f' % res)
+        sys.exit(0 if res else 1)
+    sys.exit(main())
