@@ -321,6 +321,12 @@ class Simulator:
                                          skip=t.last_dot)
 
     def _loop(self):
+        # Developer aid (bench/sim_rtf.py --profile): cProfile only sees the thread it runs in.
+        prof_path = os.environ.get('HEADLESS_TURTLESIM_PROFILE')
+        if prof_path:
+            import cProfile
+            prof = cProfile.Profile()
+            prof.enable()
         try:
             if self.sim_time:
                 self._loop_sim()
@@ -333,6 +339,9 @@ class Simulator:
             rospy.signal_shutdown('step loop failed')
         finally:
             self._drain()       # nobody waits forever on a request the loop will not run
+            if prof_path:
+                prof.disable()
+                prof.dump_stats(prof_path)
 
     def _loop_wall(self):
         # Like turtlesim's QTimer: 16 ms ticks on the wall clock, no catching up when late,
