@@ -8,6 +8,7 @@ import time
 
 import rospkg
 import rospy
+import rospy.impl.simtime
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Empty, EmptyResponse, Trigger, TriggerResponse
@@ -309,9 +310,10 @@ class Simulator:
                     rospy.logwarn(WALL_WARNING % (x, yq))
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
         for i, (t, p) in enumerate(zip(turtles, sw.poses())):
-            m = t.pose_msg
-            m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
-            t.pose_pub.publish(m)
+            if t.pose_pub.get_num_connections():     # publish() costs ~20 us even to nobody
+                m = t.pose_msg
+                m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
+                t.pose_pub.publish(m)
             if t.color_pub.get_num_connections():
                 c = t.color_msg
                 c.r, c.g, c.b = canvas.pixel(xs[i], yqs[i])
@@ -369,6 +371,7 @@ class Simulator:
             ns = self.step_count * 16000000          # integer nanoseconds: no drift over hours
             self.sim_now = ns * 1e-9
             clock.clock = rospy.Time(ns // 1000000000, ns % 1000000000)
+            rospy.rostime._set_rostime(clock.clock)   # our own time, without the /clock loopback
             self.clock_pub.publish(clock)
             self.tick(self.sim_now)
             if period:
@@ -457,6 +460,11 @@ def main():
         '~snapshot_path', os.path.join(rospkg.get_ros_home(), 'turtlesim.png'))))
     on_exit = bool(rospy.get_param('~snapshot_on_exit', False))
 
+    if sim_time and rospy.impl.simtime._clock_sub is not None:
+        # rospy subscribed this node to /clock; it is the one publishing it, so the simulator
+        # sets rospy's time directly each step: one connection and deserialisation less per step.
+        rospy.impl.simtime._clock_sub.unregister()
+        rospy.impl.simtime._clock_sub = None
     sim = Simulator(sim_time, float(factor), path, initial)
     rospy.loginfo('Starting turtlesim with node name %s' % rospy.get_name())
     if sim_time:

@@ -18,14 +18,27 @@ def to_pixel(x, yq):
 
 
 def _stamp(width):
-    """Offsets (dy, dx) of the pixels a pen of this width covers around a point: a disc."""
-    r = width / 2.0
-    n = int(math.ceil(r))
-    dy, dx = np.mgrid[-n:n + 1, -n:n + 1]
-    keep = dx * dx + dy * dy <= r * r + 1e-9
+    """The pixels a pen of this width covers around a point (a disc), as rectangles.
+
+    Each rectangle is (dy0, dy1, dx0, dx1), half-open offsets: rows of equal half-width are
+    merged, so the default 3 px pen is one 3x3 slice assignment instead of per-pixel indexing.
+    """
     if width <= 1:
-        keep = (dx == 0) & (dy == 0)
-    return dy[keep], dx[keep]
+        return [(0, 1, 0, 1)]
+    r2 = (width / 2.0) ** 2 + 1e-9
+    n = int(math.ceil(width / 2.0))
+    rows = []
+    for dy in range(-n, n + 1):
+        m = max((dx for dx in range(n + 1) if dx * dx + dy * dy <= r2), default=None)
+        if m is not None:
+            rows.append((dy, m))
+    rects = []
+    for dy, m in rows:
+        if rects and rects[-1][3] == m + 1 and rects[-1][1] == dy:
+            rects[-1] = (rects[-1][0], dy + 1, -m, m + 1)
+        else:
+            rects.append((dy, dy + 1, -m, m + 1))
+    return rects
 
 
 class Canvas:
@@ -49,14 +62,18 @@ class Canvas:
         return 0, 0, 0
 
     def _dot(self, px, py, width, rgb):
-        st = self._stamps.get(width)
-        if st is None:
-            st = self._stamps[width] = _stamp(width)
-        ys, xs = st[0] + py, st[1] + px
-        if px - width < 0 or py - width < 0 or px + width >= PIXELS or py + width >= PIXELS:
-            ok = (xs >= 0) & (xs < PIXELS) & (ys >= 0) & (ys < PIXELS)
-            ys, xs = ys[ok], xs[ok]
-        self.image[ys, xs] = rgb
+        rects = self._stamps.get(width)
+        if rects is None:
+            rects = self._stamps[width] = _stamp(width)
+        img = self.image
+        for dy0, dy1, dx0, dx1 in rects:
+            y0, y1, x0, x1 = py + dy0, py + dy1, px + dx0, px + dx1
+            if y0 < 0:
+                y0 = 0
+            if x0 < 0:
+                x0 = 0
+            if y1 > y0 and x1 > x0:          # slicing clips the far edges by itself
+                img[y0:y1, x0:x1] = rgb
 
     def line(self, x0, y0, x1, y1, width, rgb, skip=None):
         """Draw a pen line between two points in metres (Qt coords); return the last pixel stamped.
