@@ -25,7 +25,7 @@ class SimTime(unittest.TestCase):
         self.assertGreater(rtf, 0.7 * FACTOR)
         self.assertLess(rtf, 1.2 * FACTOR)
         c = rospy.wait_for_message('/clock', Clock, timeout=5).clock
-        self.assertEqual(c.nsecs % 16000000, 0)        # whole 16 ms steps
+        self.assertEqual(c.to_nsec() % 16000000, 0)    # whole 16 ms steps
 
     def test_start_up_turtles(self):
         p = rospy.wait_for_message('/leader/pose', Pose, timeout=5)
