@@ -5,6 +5,7 @@ import os
 import random
 import threading
 import time
+import warnings
 
 import rospkg
 import rospy
@@ -110,7 +111,15 @@ class Simulator:
         self.sim_now = 0.0
         # Under sim time a throttled copy of the wall warning is enough; at real time it is per tick.
         self.warn_period = 1.0 if sim_time and real_time_factor != 1.0 else 0.0
-        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=1) if sim_time else None
+        self.clock_pub = None
+        if sim_time:
+            # Synchronous on purpose: a queued publisher hands every /clock message to a writer
+            # thread per subscriber and yields the GIL (time.sleep(0)) each time, which halved the
+            # step rate. The price: a subscriber that stops reading without disconnecting stalls
+            # the simulation once its socket buffer is full (sim time then waits for it).
+            with warnings.catch_warnings():
+                warnings.simplefilter('ignore')      # rospy warns about queue_size=None
+                self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=None)
         self.clock_msg = Clock()
         self.thread = threading.Thread(target=self._loop, name='turtlesim_step', daemon=True)
 
