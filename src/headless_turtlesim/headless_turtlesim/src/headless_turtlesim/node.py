@@ -319,11 +319,13 @@ class Simulator:
                     rospy.logwarn(WALL_WARNING % (x, yq))
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
         for i, (t, p) in enumerate(zip(turtles, sw.poses())):
-            if t.pose_pub.get_num_connections():     # publish() costs ~20 us even to nobody
+            # publish() costs ~20 us even to nobody, get_num_connections() ~2 us (a lock): with
+            # 100 turtles these add up, so read rospy's copy-on-write connection list directly.
+            if t.pose_pub.impl.connections:
                 m = t.pose_msg
                 m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
                 t.pose_pub.publish(m)
-            if t.color_pub.get_num_connections():
+            if t.color_pub.impl.connections:
                 c = t.color_msg
                 c.r, c.g, c.b = canvas.pixel(xs[i], yqs[i])
                 t.color_pub.publish(c)

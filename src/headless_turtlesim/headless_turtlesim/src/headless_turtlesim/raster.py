@@ -83,6 +83,15 @@ class Canvas:
         """
         width = max(1, int(width))
         a, b = (x0 * METER, y0 * METER), (x1 * METER, y1 * METER)
+        pa = (int(math.floor(a[0] + 0.5)), int(math.floor(a[1] + 0.5)))
+        pb = (int(math.floor(b[0] + 0.5)), int(math.floor(b[1] + 0.5)))
+        if abs(pa[0] - pb[0]) <= 1 and abs(pa[1] - pb[1]) <= 1:
+            # The usual case, a step of under a pixel: the two end stamps leave no gap.
+            if pa != skip:
+                self._dot(pa[0], pa[1], width, rgb)
+            if pb != pa:
+                self._dot(pb[0], pb[1], width, rgb)
+            return pb
         n = int(math.ceil(math.hypot(b[0] - a[0], b[1] - a[1]) / 0.5))
         if n > 4 * PIXELS:      # a clamped teleport can be long, never longer than the diagonal
             n = 4 * PIXELS

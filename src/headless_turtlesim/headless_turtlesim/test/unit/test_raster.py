@@ -58,3 +58,13 @@ def test_with_turtles_draws_a_copy():
     assert (c.image == np.array(DEFAULT_BACKGROUND, dtype=np.uint8)).all()
     assert tuple(img[225, 227]) == TURTLE_COLOR          # just ahead of the centre, on the heading
     assert tuple(img[225, 200]) == DEFAULT_BACKGROUND
+
+
+def test_many_small_steps_leave_a_continuous_trail():
+    c = Canvas()
+    last, x = None, 1.0
+    for _ in range(100):        # 0.016 m per tick at 1 m/s, 0.72 px, diagonally
+        last = c.line(x, x, x + 0.016, x + 0.016, 1, (5, 5, 5), skip=last)
+        x += 0.016
+    for px in range(46, 45 + 72):
+        assert tuple(c.image[px, px]) == (5, 5, 5)
