@@ -1,4 +1,5 @@
-<!-- Several turtles, simulated time as fast as possible, every turtle driven: used by shutdown.test. -->
+<!-- Several turtles, simulated time as fast as possible, every turtle driven and
+     its pose subscribed: used by shutdown.test. -->
 <launch>
   <arg name="count" default="10"/>
   <arg name="factor" default="0.0"/>
@@ -9,5 +10,6 @@
   </node>
   <node pkg="headless_turtlesim" type="cmd_driver.py" name="driver">
     <param name="count" value="$(arg count)"/>
+    <param name="subscribe" value="true"/>
   </node>
 </launch>

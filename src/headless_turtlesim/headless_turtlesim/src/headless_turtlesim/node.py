@@ -57,8 +57,14 @@ class Turtle:
         self.alive = True
         self.pose_msg = Pose()
         self.color_msg = Color()
-        self.pose_pub = rospy.Publisher(name + '/pose', Pose, queue_size=1)
-        self.color_pub = rospy.Publisher(name + '/color_sensor', Color, queue_size=1)
+        # On wall time, turtlesim's queue of 1. Under sim time, lockstep (see Simulator.__init__):
+        # every pose reaches every subscriber, and one that cannot keep up slows simulated time
+        # instead of losing poses; a queued publisher also cost 4x the step rate with subscribers.
+        queue = None if sim.sim_time else 1
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore')      # rospy warns about queue_size=None
+            self.pose_pub = rospy.Publisher(name + '/pose', Pose, queue_size=queue)
+            self.color_pub = rospy.Publisher(name + '/color_sensor', Color, queue_size=queue)
         self.cmd_sub = rospy.Subscriber(name + '/cmd_vel', Twist, self._on_cmd, sim, queue_size=1)
         self.services = [
             rospy.Service(name + '/set_pen', SetPen, lambda req: sim.set_pen(self, req)),
