@@ -487,6 +487,9 @@ def main():
     if sim_time:
         rospy.loginfo('Simulated time: publishing /clock, %s' % (
             'as fast as possible' if factor == 0 else '%gx real time' % factor))
+    elif rospy.has_param('~real_time_factor'):
+        rospy.logwarn('~real_time_factor is ignored: /use_sim_time is not true, so turtlesim runs '
+                      'on wall time at 1x')
     rospy.Service('spawn', Spawn, sim.on_spawn)
     rospy.Service('kill', Kill, sim.on_kill)
     rospy.Service('clear', Empty, sim.on_clear)
