@@ -36,11 +36,11 @@ def alive(pid):
 
 
 class Shutdown(unittest.TestCase):
-    def run_and_interrupt(self, count, factor):
+    def run_and_interrupt(self, count, factor, snapshot=''):
         port = free_port()
         env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
         proc = subprocess.Popen(['roslaunch', '-p', str(port), LAUNCH, 'count:=%d' % count,
-                                 'factor:=%s' % factor], env=env,
+                                 'factor:=%s' % factor, 'snapshot:=%s' % snapshot], env=env,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         master = xmlrpc.client.ServerProxy(env['ROS_MASTER_URI'])
         pid = None
@@ -75,7 +75,13 @@ class Shutdown(unittest.TestCase):
                 os.kill(pid, signal.SIGKILL)
 
     def test_sigint_flat_out_with_ten_turtles(self):
-        self.run_and_interrupt(10, 0.0)
+        path = '/tmp/headless_turtlesim_exit_%d.png' % os.getpid()
+        if os.path.exists(path):
+            os.remove(path)
+        self.run_and_interrupt(10, 0.0, path)
+        with open(path, 'rb') as f:            # ~snapshot_on_exit wrote the canvas on the way out
+            self.assertEqual(f.read(8), b'\x89PNG\r\n\x1a\n')
+        os.remove(path)
 
     def test_sigint_at_real_time(self):
         self.run_and_interrupt(4, 1.0)
