@@ -5,9 +5,11 @@ import os
 import random
 import threading
 import time
+import warnings
 
 import rospkg
 import rospy
+import rospy.impl.simtime
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Empty, EmptyResponse, Trigger, TriggerResponse
@@ -55,8 +57,14 @@ class Turtle:
         self.alive = True
         self.pose_msg = Pose()
         self.color_msg = Color()
-        self.pose_pub = rospy.Publisher(name + '/pose', Pose, queue_size=1)
-        self.color_pub = rospy.Publisher(name + '/color_sensor', Color, queue_size=1)
+        # On wall time, turtlesim's queue of 1. Under sim time, lockstep (see Simulator.__init__):
+        # every pose reaches every subscriber, and one that cannot keep up slows simulated time
+        # instead of losing poses; a queued publisher also cost 4x the step rate with subscribers.
+        queue = None if sim.sim_time else 1
+        with warnings.catch_warnings():
+            warnings.simplefilter('ignore')      # rospy warns about queue_size=None
+            self.pose_pub = rospy.Publisher(name + '/pose', Pose, queue_size=queue)
+            self.color_pub = rospy.Publisher(name + '/color_sensor', Color, queue_size=queue)
         self.cmd_sub = rospy.Subscriber(name + '/cmd_vel', Twist, self._on_cmd, sim, queue_size=1)
         self.services = [
             rospy.Service(name + '/set_pen', SetPen, lambda req: sim.set_pen(self, req)),
@@ -109,7 +117,15 @@ class Simulator:
         self.sim_now = 0.0
         # Under sim time a throttled copy of the wall warning is enough; at real time it is per tick.
         self.warn_period = 1.0 if sim_time and real_time_factor != 1.0 else 0.0
-        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=1) if sim_time else None
+        self.clock_pub = None
+        if sim_time:
+            # Synchronous on purpose: a queued publisher hands every /clock message to a writer
+            # thread per subscriber and yields the GIL (time.sleep(0)) each time, which halved the
+            # step rate. The price: a subscriber that stops reading without disconnecting stalls
+            # the simulation once its socket buffer is full (sim time then waits for it).
+            with warnings.catch_warnings():
+                warnings.simplefilter('ignore')      # rospy warns about queue_size=None
+                self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=None)
         self.clock_msg = Clock()
         self.thread = threading.Thread(target=self._loop, name='turtlesim_step', daemon=True)
 
@@ -309,10 +325,13 @@ class Simulator:
                     rospy.logwarn(WALL_WARNING % (x, yq))
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
         for i, (t, p) in enumerate(zip(turtles, sw.poses())):
-            m = t.pose_msg
-            m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
-            t.pose_pub.publish(m)
-            if t.color_pub.get_num_connections():
+            # publish() costs ~20 us even to nobody, get_num_connections() ~2 us (a lock): with
+            # 100 turtles these add up, so read rospy's copy-on-write connection list directly.
+            if t.pose_pub.impl.connections:
+                m = t.pose_msg
+                m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
+                t.pose_pub.publish(m)
+            if t.color_pub.impl.connections:
                 c = t.color_msg
                 c.r, c.g, c.b = canvas.pixel(xs[i], yqs[i])
                 t.color_pub.publish(c)
@@ -321,6 +340,12 @@ class Simulator:
                                          skip=t.last_dot)
 
     def _loop(self):
+        # Developer aid (bench/sim_rtf.py --profile): cProfile only sees the thread it runs in.
+        prof_path = os.environ.get('HEADLESS_TURTLESIM_PROFILE')
+        if prof_path:
+            import cProfile
+            prof = cProfile.Profile()
+            prof.enable()
         try:
             if self.sim_time:
                 self._loop_sim()
@@ -333,6 +358,9 @@ class Simulator:
             rospy.signal_shutdown('step loop failed')
         finally:
             self._drain()       # nobody waits forever on a request the loop will not run
+            if prof_path:
+                prof.disable()
+                prof.dump_stats(prof_path)
 
     def _loop_wall(self):
         # Like turtlesim's QTimer: 16 ms ticks on the wall clock, no catching up when late,
@@ -360,6 +388,7 @@ class Simulator:
             ns = self.step_count * 16000000          # integer nanoseconds: no drift over hours
             self.sim_now = ns * 1e-9
             clock.clock = rospy.Time(ns // 1000000000, ns % 1000000000)
+            rospy.rostime._set_rostime(clock.clock)   # our own time, without the /clock loopback
             self.clock_pub.publish(clock)
             self.tick(self.sim_now)
             if period:
@@ -448,11 +477,19 @@ def main():
         '~snapshot_path', os.path.join(rospkg.get_ros_home(), 'turtlesim.png'))))
     on_exit = bool(rospy.get_param('~snapshot_on_exit', False))
 
+    if sim_time and rospy.impl.simtime._clock_sub is not None:
+        # rospy subscribed this node to /clock; it is the one publishing it, so the simulator
+        # sets rospy's time directly each step: one connection and deserialisation less per step.
+        rospy.impl.simtime._clock_sub.unregister()
+        rospy.impl.simtime._clock_sub = None
     sim = Simulator(sim_time, float(factor), path, initial)
     rospy.loginfo('Starting turtlesim with node name %s' % rospy.get_name())
     if sim_time:
         rospy.loginfo('Simulated time: publishing /clock, %s' % (
             'as fast as possible' if factor == 0 else '%gx real time' % factor))
+    elif rospy.has_param('~real_time_factor'):
+        rospy.logwarn('~real_time_factor is ignored: /use_sim_time is not true, so turtlesim runs '
+                      'on wall time at 1x')
     rospy.Service('spawn', Spawn, sim.on_spawn)
     rospy.Service('kill', Kill, sim.on_kill)
     rospy.Service('clear', Empty, sim.on_clear)
