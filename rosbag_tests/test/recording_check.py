@@ -10,6 +10,7 @@ import time
 import unittest
 
 import rosbag
+import rosgraph
 import rospy
 import rostest
 
@@ -22,6 +23,14 @@ def free_port():
     port = s.getsockname()[1]
     s.close()
     return port
+
+
+def started(master_uri):
+    """The formation node of the launch on ``master_uri`` has every agent's pose."""
+    try:
+        return rosgraph.Master('/recording_check', master_uri=master_uri).hasParam('/formation_stabilization/started_at')
+    except Exception:
+        return False
 
 
 def alive_in_session(sid):
@@ -40,10 +49,12 @@ class Recording(unittest.TestCase):
                                   stderr=subprocess.DEVNULL)
         try:
             deadline = time.monotonic() + 60
-            while not (os.path.exists(bag + '.active') and os.path.getsize(bag + '.active') > 200000):
+            master = env['ROS_MASTER_URI']
+            while not (os.path.exists(bag + '.active') and started(master)):   # every node up, goals flowing
                 self.assertLess(time.monotonic(), deadline, 'the recording did not start')
                 self.assertIsNone(launch.poll(), 'roslaunch ended early')
                 time.sleep(0.2)
+            time.sleep(2.0)
             t0 = time.monotonic()
             os.killpg(launch.pid, signal.SIGINT)       # what Ctrl-C in the terminal does
             launch.wait(timeout=STOP_LIMIT)

@@ -21,12 +21,15 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/node.test)
   add_rostest(test/faults.test)
   add_rostest(test/respawn.test)
+  add_rostest(test/launch_errors.test)
   # square.launch and line.launch end to end, accelerated, from three seeds each
   foreach(formation square line)
     foreach(seed 1 2 3)
       add_rostest(test/e2e.test ARGS formation:=${formation} seed:=${seed})
     endforeach()
   endforeach()
+  # another size: eight turtles on a sparse directed graph, through config:=
+  add_rostest(test/e2e.test ARGS formation:=octagon seed:=4 config:=${PROJECT_SOURCE_DIR}/config/eight.yaml)
   # lost and late poses (partial asynchrony): still the formation
   foreach(seed 1 2 3)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)

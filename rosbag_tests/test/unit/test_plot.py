@@ -5,7 +5,6 @@ import math
 import os
 import struct
 import subprocess
-import sys
 
 import genpy
 import genpy.dynamic

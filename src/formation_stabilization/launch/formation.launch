@@ -19,16 +19,19 @@
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
 
+  <!-- Without respawn, a simulator or formation node that dies (a refused configuration, say)
+       stops the whole launch, with its message, instead of leaving robots waiting. -->
+  <arg name="required" value="$(eval not arg('respawn'))"/>
   <node if="$(eval arg('sim') == 'headless')" pkg="headless_turtlesim" type="turtlesim_node"
-        name="turtlesim" output="screen" respawn="$(arg respawn)">
+        name="turtlesim" output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="snapshot_path" value="$(arg snapshot_path)"/>
   </node>
   <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
-        output="screen" respawn="$(arg respawn)"/>
+        output="screen" respawn="$(arg respawn)" required="$(arg required)"/>
 
   <node pkg="formation_stabilization" type="formation_stabilization_node" name="formation_stabilization"
-        output="screen" respawn="$(arg respawn)">
+        output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <!-- turtlesim's world; a config that sets its own workspace overrides it -->
     <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     <rosparam command="load" file="$(arg config)"/>

@@ -1,7 +1,7 @@
 <launch>
   <!-- The report's square formation with the simulator and every robot-side node:
        roslaunch formation_stabilization square.launch [seed:=N] [real_time_factor:=F] [config:=FILE]
-       [record:=true bag:=FILE] [sim:=headless|turtlesim] [respawn:=true] -->
+       [record:=true bag:=FILE] [sim:=headless|turtlesim] [respawn:=true] [lossy:=true drop:=P max_delay:=S] -->
   <arg name="config" default="$(find formation_stabilization)/config/default.yaml"/>
   <arg name="seed" default="0"/>
   <arg name="real_time_factor" default="1.0"/>
@@ -10,6 +10,9 @@
   <arg name="sim" default="headless"/>
   <arg name="snapshot_path" default="$(env HOME)/.ros/square.png"/>
   <arg name="respawn" default="false"/>
+  <arg name="lossy" default="false"/>      <!-- lose drop of the robot poses, delay the rest up to max_delay s -->
+  <arg name="drop" default="0.2"/>
+  <arg name="max_delay" default="0.3"/>
   <include file="$(find formation_stabilization)/launch/formation.launch" pass_all_args="true">
     <arg name="formation" value="square"/>
   </include>

@@ -15,8 +15,9 @@ from formation_stabilization.launching import WORLD
 
 def wait_formation(case, name, wall_limit, bound=None):
     """Watches the simulator's poses until the turtles hold formation ``name`` (shape error under
-    the tolerance for 1 s of ROS time); fails ``case`` past ``bound`` simulated seconds or the
-    wall-clock limit. Returns (simulated seconds taken, turtles that touched a wall)."""
+    the tolerance for 1 s of ROS time); fails ``case`` past ``bound`` simulated seconds from the
+    formation node's first update (~started_at: the time nodes take to start is not counted)
+    or past the wall-clock limit. Returns (simulated seconds taken, turtles that touched a wall)."""
     fs = '/formation_stabilization'
     deadline = time.monotonic() + wall_limit
     while not rospy.has_param(fs + '/agents'):
@@ -38,11 +39,11 @@ def wait_formation(case, name, wall_limit, bound=None):
     try:
         while time.monotonic() < deadline:
             time.sleep(0.01)
-            if len(last) < len(agents):
+            if len(last) < len(agents) or not rospy.has_param(fs + '/started_at'):
                 continue
             now = rospy.get_time()
-            if t0 is None or now < t0:          # first poses, or the clock restarted
-                t0, below = now, None
+            if t0 is None or now < t0:          # the formation node's first update, or the clock restarted
+                t0, below = min(now, rospy.get_param(fs + '/started_at')), None
             err = algorithm.shape_error(np.array([last[i] for i in range(len(agents))]), z, r)
             if err < tol:
                 below = now if below is None else below

@@ -53,4 +53,7 @@ def main(argv=None):
                                dir=os.environ.get('ROS_LOG_DIR') or None)
     with os.fdopen(fd, 'w') as f:
         f.write(agents_launch_xml(agents, agent_launch, args))
-    os.execvp('roslaunch', ['roslaunch', '--disable-title', out])
+    # A node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
+    # machine) is escalated in seconds, not roslaunch's default 15 + 2 s: the parent roslaunch
+    # waits for this one, and a user's Ctrl-C should stop everything promptly.
+    os.execvp('roslaunch', ['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out])

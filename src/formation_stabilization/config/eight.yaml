@@ -1,0 +1,20 @@
+# Eight turtles on a sparse directed graph: turtle0 senses turtle1; every other turtle senses
+# turtle0, and turtles 2, 4, 6 also sense 3, 5, 7 (11 edges of the 56 possible). turtle0 and
+# turtle1 are globally reachable, so the octagon is reached from any start. The spectrum of
+# D^-1 A is real ({1, -1, 0}), so goals do not spiral; h = 0.5 contracts the formation error by
+# 1/2 per step (bench/convergence.py prints such figures; the report's 0.25 gives 0.75).
+#   roslaunch formation_stabilization square.launch config:=$(rospack find formation_stabilization)/config/eight.yaml
+agents: [turtle0, turtle1, turtle2, turtle3, turtle4, turtle5, turtle6, turtle7]
+adjacency:
+  - [0, 1, 0, 0, 0, 0, 0, 0]
+  - [1, 0, 0, 0, 0, 0, 0, 0]
+  - [1, 0, 0, 1, 0, 0, 0, 0]
+  - [1, 0, 0, 0, 0, 0, 0, 0]
+  - [1, 0, 0, 0, 0, 1, 0, 0]
+  - [1, 0, 0, 0, 0, 0, 0, 0]
+  - [1, 0, 0, 0, 0, 0, 0, 1]
+  - [1, 0, 0, 0, 0, 0, 0, 0]
+formations:
+  octagon: [[2.5, 0], [1.77, 1.77], [0, 2.5], [-1.77, 1.77], [-2.5, 0], [-1.77, -1.77], [0, -2.5], [1.77, -1.77]]
+formation: octagon
+h: 0.5
