@@ -21,3 +21,4 @@ rate: 10.0
 reached_tolerance: 0.1
 stale_timeout: 2.0
 theta: 0.0
+workspace: [0.0, 0.0, 11.088889, 11.088889]

@@ -34,7 +34,15 @@ def check(bag):
     if err >= tol:
         fails.append('final poses are not the %s (theta %.3f): shape error %.3f m' % (name, theta, err))
     for agent in bag.agents:
-        xy = np.array([r[1:3] for r in bag.poses[agent]])
+        rows = bag.poses[agent]
+        if not rows:
+            fails.append('no %s/pose in the bag' % agent)
+            continue
+        # the simulator publishes every 16 ms step in lockstep: a complete recording has them all
+        expected = round((rows[-1][0] - rows[0][0]) / 0.016) + 1
+        if len(rows) < 0.99 * expected:
+            fails.append('%s/pose: %d messages recorded, %d steps simulated' % (agent, len(rows), expected))
+        xy = np.array([r[1:3] for r in rows])
         if not ((xy > 0) & (xy < WORLD)).all():
             fails.append('%s touched a wall' % agent)
     if summary['series'] == 2:

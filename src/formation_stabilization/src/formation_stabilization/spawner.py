@@ -2,7 +2,8 @@
 and puts them back if the simulator restarts.
 
 It works with any turtlesim-compatible simulator (headless_turtlesim or the real turtlesim): it
-removes turtlesim's default ``turtle1`` and calls ``spawn`` once per agent. It then watches the
+moves turtlesim's default ``turtle1`` where agent turtle1 belongs (or removes it when no agent
+has that name) and calls ``spawn`` for every other agent. It then watches the
 agents' poses: when one agent's has not arrived for ``~restart_after`` wall seconds while the simulator
 offers ``spawn`` again (a respawned simulator has none of them but turtle1), it spawns them
 again where they last were. A spawn that fails (a name the simulator refuses, say) is fatal:
@@ -22,7 +23,7 @@ import time
 
 import rospy
 from turtlesim.msg import Pose
-from turtlesim.srv import Kill, Spawn
+from turtlesim.srv import Kill, SetPen, Spawn, TeleportAbsolute
 
 from formation_stabilization.launching import spawn_poses
 
@@ -58,7 +59,10 @@ class Spawner:
         except rospy.ROSException:
             fatal('no simulator: services spawn and kill not offered within %.0f s' % self.timeout)
         spawn, kill = rospy.ServiceProxy('spawn', Spawn), rospy.ServiceProxy('kill', Kill)
-        if 'turtle1' in names or 'turtle1' not in self.agents:
+        names = list(names)
+        if 'turtle1' in names and self._move_default_turtle():
+            names.remove('turtle1')
+        elif 'turtle1' not in self.agents:
             try:
                 kill('turtle1')   # turtlesim's default turtle (absent when told ~spawn or ~random_spawn)
             except rospy.ServiceException:
@@ -78,6 +82,23 @@ class Spawner:
             now = time.monotonic()
             self.seen.update((a, now) for a in names)
             self.tracking = True
+
+    def _move_default_turtle(self):
+        """turtlesim's default turtle1 is one of our agents: teleport it (pen up, so no line is
+        drawn) instead of killing and spawning it again, which would make a subscriber such as
+        rosbag record, connected to the first /turtle1/pose, miss the second one. False when
+        there is no turtle1 to move."""
+        try:
+            rospy.wait_for_service('turtle1/teleport_absolute', timeout=1.0)
+            pen = rospy.ServiceProxy('turtle1/set_pen', SetPen)
+            pen(0, 0, 0, 0, 1)
+            x, y, theta = self.last['turtle1']
+            rospy.ServiceProxy('turtle1/teleport_absolute', TeleportAbsolute)(x, y, theta)
+            pen(179, 184, 255, 3, 0)   # turtlesim's default pen
+        except (rospy.ROSException, rospy.ServiceException):
+            return False
+        rospy.loginfo('moved turtle1 to x=%.3f y=%.3f theta=%.3f' % (x, y, theta))
+        return True
 
     def watch(self, restart_after):
         """Spawns agents again when the simulator came back without them."""
