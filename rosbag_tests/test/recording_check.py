@@ -3,7 +3,6 @@
 complete (no .active file, indexed, every recorded topic present, rosbag check passes)."""
 import os
 import signal
-import socket
 import subprocess
 import tempfile
 import time
@@ -14,15 +13,9 @@ import rosgraph
 import rospy
 import rostest
 
+from formation_stabilization.launching import free_port
+
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(('127.0.0.1', 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def started(master_uri):
