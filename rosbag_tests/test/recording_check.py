@@ -13,7 +13,7 @@ import rosgraph
 import rospy
 import rostest
 
-from formation_stabilization.launching import free_port
+from formation_stabilization.launching import free_port, session_pids
 
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
 
@@ -24,11 +24,6 @@ def started(master_uri):
         return rosgraph.Master('/recording_check', master_uri=master_uri).hasParam('/formation_stabilization/started_at')
     except Exception:
         return False
-
-
-def alive_in_session(sid):
-    out = subprocess.run(['pgrep', '-s', str(sid)], capture_output=True, text=True).stdout
-    return [int(p) for p in out.split()]
 
 
 class Recording(unittest.TestCase):
@@ -51,13 +46,16 @@ class Recording(unittest.TestCase):
             t0 = time.monotonic()
             os.killpg(launch.pid, signal.SIGINT)       # what Ctrl-C in the terminal does
             launch.wait(timeout=STOP_LIMIT)
-            while alive_in_session(launch.pid):
-                self.assertLess(time.monotonic() - t0, STOP_LIMIT, 'processes left: %s' % alive_in_session(launch.pid))
+            while session_pids(launch.pid):
+                self.assertLess(time.monotonic() - t0, STOP_LIMIT, 'processes left: %s' % session_pids(launch.pid))
                 time.sleep(0.1)
             rospy.loginfo('every process stopped %.1f s after SIGINT' % (time.monotonic() - t0))
-        finally:
-            if launch.poll() is None or alive_in_session(launch.pid):
-                os.killpg(launch.pid, signal.SIGKILL)
+        finally:   # roslaunch puts each node in a process group of its own: kill the session
+            for pid in session_pids(launch.pid):
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
         self.assertFalse(os.path.exists(bag + '.active'), 'the bag was left unfinished (.active)')
         with rosbag.Bag(bag) as b:                   # raises on an unindexed bag
             topics = b.get_type_and_topic_info().topics

@@ -60,8 +60,16 @@ def start_roslaunch(args, quiet=False):
                             stdout=out, stderr=out)
 
 
+def session_pids(sid):
+    """Processes still alive in session ``sid`` (a launch started by start_roslaunch: roslaunch
+    gives every node a process group of its own, the session holds them all)."""
+    import subprocess
+    out = subprocess.run(['pgrep', '-s', str(sid)], capture_output=True, text=True).stdout
+    return [int(p) for p in out.split()]
+
+
 def stop_roslaunch(proc, timeout=20.0):
-    """Ctrl-C to the whole launch (as a terminal does), then SIGKILL what is left."""
+    """Ctrl-C to the whole launch (as a terminal does), then SIGKILL whatever of its session is left."""
     import os
     import signal
     import subprocess
@@ -71,10 +79,11 @@ def stop_roslaunch(proc, timeout=20.0):
             proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
             pass
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
+    for pid in session_pids(proc.pid):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
     proc.wait()
 
 

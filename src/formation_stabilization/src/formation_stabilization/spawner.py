@@ -16,6 +16,9 @@ Private parameters:
     ~min_separation  float, minimum distance between two spawned turtles, m (1.0)
     ~timeout         float, wall seconds to wait for the simulator's services (30.0)
     ~restart_after   float, wall seconds without any agent's pose that mean a restart (2.0)
+    ~wait_for_nodes  float, wall seconds to wait, before spawning, until every agent's pose has a
+                     subscriber and its cmd_vel a publisher (its pose_conv and controller are
+                     up), so that all robots start together however fast simulated time runs (30.0)
 """
 import sys
 import threading
@@ -119,6 +122,30 @@ class Spawner:
             self.spawn(silent, strict=False)
 
 
+def wait_for_nodes(agents, timeout):
+    """Waits until every agent's robot-side nodes are up (see ~wait_for_nodes)."""
+    import rosgraph
+    master = rosgraph.Master(rospy.get_name())
+    deadline = time.monotonic() + timeout
+    missing = agents
+    while not rospy.is_shutdown() and time.monotonic() < deadline:
+        try:
+            pubs, subs, _ = master.getSystemState()
+        except Exception:   # master busy: ask again
+            time.sleep(0.1)
+            continue
+        me = rospy.get_name()   # this node subscribes to the poses too: it does not count
+        pubs = dict((t, set(n) - {me}) for t, n in pubs)
+        subs = dict((t, set(n) - {me}) for t, n in subs)
+        missing = [a for a in agents
+                   if not subs.get(rospy.resolve_name('%s/pose' % a)) or not pubs.get(rospy.resolve_name('%s/cmd_vel' % a))]
+        if not missing:
+            return
+        time.sleep(0.1)
+    rospy.logwarn('spawn_agents: after %.0f s no pose_conv or controller for %s: spawning anyway'
+                  % (timeout, ', '.join(missing)))
+
+
 def main():
     """Spawns the agents, then watches for a simulator restart until shutdown."""
     rospy.init_node('spawn_agents')
@@ -131,5 +158,6 @@ def main():
     poses = spawn_poses(len(agents), seed, margin=float(rospy.get_param('~margin', 1.0)),
                         min_separation=float(rospy.get_param('~min_separation', 1.0)))
     sp = Spawner(agents, poses, float(rospy.get_param('~timeout', 30.0)))
+    wait_for_nodes(agents, float(rospy.get_param('~wait_for_nodes', 30.0)))
     sp.spawn(agents, strict=True)
     sp.watch(float(rospy.get_param('~restart_after', 2.0)))
