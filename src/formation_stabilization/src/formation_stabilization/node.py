@@ -104,8 +104,9 @@ class FormationNode:
             else:
                 name, z = 'custom', config.flat_formation(req.positions, n, DIM)
         except config.ConfigError as e:
-            rospy.logwarn('set_formation refused: %s' % e)
-            return SetFormationResponse(False, str(e))
+            why = str(e).lstrip('~')   # a request field, not a parameter
+            rospy.logwarn('set_formation refused: %s' % why)
+            return SetFormationResponse(False, why)
         with self.lock:
             self._select(name, z, self.theta)
         rospy.set_param('~formation', name)
@@ -116,8 +117,9 @@ class FormationNode:
         try:
             theta = config.number('theta', req.theta)
         except config.ConfigError as e:
-            rospy.logwarn('set_rotation refused: %s' % e)
-            return SetRotationResponse(False, str(e))
+            why = str(e).lstrip('~')
+            rospy.logwarn('set_rotation refused: %s' % why)
+            return SetRotationResponse(False, why)
         with self.lock:
             self._select(self.formation_name, self.z, theta)
         rospy.set_param('~theta', theta)
