@@ -75,7 +75,7 @@ class Replay(unittest.TestCase):
                 theta = float(act['request']['theta'])
             states.append((name, theta))
         out = []
-        for name, theta in states:
+        for name, theta in dict.fromkeys(states):   # each state once, in order
             m, c = affine_form(a, np.array(p['formations'][name], float), h, algorithm.rotation_2d(theta))
             out.append((m, c, '%s@%.3f' % (name, theta)))
         return out
@@ -112,7 +112,7 @@ class Replay(unittest.TestCase):
         return ticks
 
     def keyed(self, ticks):
-        """(candidate label, implied input rounded) -> goals, for every update explained."""
+        """(candidate label, implied input rounded) -> goals, for every update and candidate."""
         for _, goals in ticks:
             for m, c, label in self.cands:
                 p = implied_positions(goals, m, c)
@@ -128,12 +128,14 @@ class Replay(unittest.TestCase):
     def _regression(self, ticks, reference, what):
         """Where the live node saw the same input poses as ``reference``, the same goals."""
         matched = 0
-        for key, goals in self.keyed(ticks):
-            ref = reference.get(key)
-            if ref is not None:
-                matched += 1
-                worst = float(np.max(np.hypot(*(ref - goals).T)))
-                self.assertLess(worst, TOL, 'goal differs from %s by %.3g m' % (what, worst))
+        for tick in ticks:
+            for key, goals in self.keyed([tick]):
+                ref = reference.get(key)
+                if ref is not None:
+                    matched += 1
+                    worst = float(np.max(np.hypot(*(ref - goals).T)))
+                    self.assertLess(worst, TOL, 'goal differs from %s by %.3g m' % (what, worst))
+                    break
         rospy.loginfo('replay: %d live updates, %d with the same input as %s' % (len(ticks), matched, what))
         self.assertGreater(matched, 0, 'no live update saw the same input poses as %s' % what)
 

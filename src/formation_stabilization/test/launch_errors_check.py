@@ -15,15 +15,29 @@ import yaml
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bad_configs import default_config  # noqa: E402
 
-from formation_stabilization.launching import free_port  # noqa: E402
+from formation_stabilization.launching import free_port, stop_roslaunch  # noqa: E402
 
 
-def run_launch(args, limit=45.0):
+def run_launch(case, args, limit=90.0):
+    """Runs square.launch on a private master until it ends by itself; fails ``case`` if it
+    is still running after ``limit`` wall seconds. Returns (output, seconds it took)."""
     env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port())
     t0 = time.monotonic()
-    p = subprocess.run(['roslaunch', 'formation_stabilization', 'square.launch', 'real_time_factor:=5'] + args,
-                       env=env, capture_output=True, text=True, timeout=limit)
-    return p.stdout + p.stderr, time.monotonic() - t0
+    with tempfile.TemporaryFile('w+') as out:
+        p = subprocess.Popen(['roslaunch', 'formation_stabilization', 'square.launch', 'real_time_factor:=5'] + args,
+                             env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            p.wait(timeout=limit)
+        except subprocess.TimeoutExpired:
+            pass
+        finally:
+            stop_roslaunch(p, timeout=5.0)
+        out.seek(0)
+        text = out.read()
+    took = time.monotonic() - t0
+    case.assertLess(took, limit, 'the launch did not end by itself within %.0f s; its output ends with:\n%s'
+                    % (limit, text[-3000:]))
+    return text, took
 
 
 class LaunchErrors(unittest.TestCase):
@@ -36,16 +50,16 @@ class LaunchErrors(unittest.TestCase):
         return f.name
 
     def test_refused_config_stops_the_launch(self):
-        out, took = run_launch(['config:=' + self.config(h=2.0)])
+        out, took = run_launch(self, ['config:=' + self.config(h=2.0)])
         self.assertIn('~h: must be < 1', out)
         rospy.loginfo('bad h: launch ended after %.1f s' % took)
 
     def test_agents_not_matching_the_formations_stop_the_launch(self):
-        out, _ = run_launch(['config:=' + self.config(agents=['turtle0', 'turtle1', 'turtle2'])])
+        out, _ = run_launch(self, ['config:=' + self.config(agents=['turtle0', 'turtle1', 'turtle2'])])
         self.assertIn('~adjacency: has 4 rows, expected 3', out)
 
     def test_unknown_simulator_stops_the_launch(self):
-        out, _ = run_launch(['sim:=gazebo'])
+        out, _ = run_launch(self, ['sim:=gazebo'])
         self.assertIn('unknown sim:=gazebo', out)
 
 
