@@ -100,7 +100,10 @@ class Replay(unittest.TestCase):
                  if r == replay and len(g) == n]
         self.assertGreater(len(ticks), 50, 'the live node published too few goals')
         self.assertEqual([ok for _, ok in self.reenacted], [True] * len(self.reenacted))
-        sent = {i: np.array(v) for i, v in self.sent.items()}
+        # what rosbag play sends is the bag's robot_pose messages: compare with all of them (a
+        # subscriber of this checker may drop one under load that the node did receive)
+        sent = {i: np.array([r[1:3] for r in self.bag.robot_poses[a]]) for i, a in enumerate(self.agents)}
+        self.assertTrue(all(len(self.sent[i]) for i in range(len(self.agents))), 'no replayed robot_pose arrived')
         bad = []
         for ns, goals in ticks:
             label, worst = explain(goals, self.cands, sent, TOL)

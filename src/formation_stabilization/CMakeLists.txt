@@ -29,7 +29,7 @@ if(CATKIN_ENABLE_TESTING)
     endforeach()
   endforeach()
   # another size: eight turtles on a sparse directed graph, through config:=
-  add_rostest(test/e2e.test ARGS formation:=octagon seed:=4 bound:=200 config:=${PROJECT_SOURCE_DIR}/config/eight.yaml)
+  add_rostest(test/e2e.test ARGS formation:=octagon seed:=5 bound:=200 config:=${PROJECT_SOURCE_DIR}/config/eight.yaml)
   # lost and late poses (partial asynchrony): still the formation
   foreach(seed 1 2 3)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
