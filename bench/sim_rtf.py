@@ -17,7 +17,7 @@ import subprocess
 import sys
 import time
 
-from formation_stabilization.launching import free_port
+from formation_stabilization.roslaunch_process import free_port
 
 
 def stop(proc, timeout=10.0):

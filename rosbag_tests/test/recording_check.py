@@ -13,7 +13,7 @@ import rosgraph
 import rospy
 import rostest
 
-from formation_stabilization.launching import free_port, session_pids
+from formation_stabilization.roslaunch_process import free_port, session_pids
 
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
 

@@ -15,7 +15,7 @@ import yaml
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bad_configs import default_config  # noqa: E402
 
-from formation_stabilization.launching import free_port, stop_roslaunch  # noqa: E402
+from formation_stabilization.roslaunch_process import free_port, stop_roslaunch  # noqa: E402
 
 
 def run_launch(case, args, limit=90.0):
