@@ -151,6 +151,7 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
             lambda: ('goal', pose_msg(nan, 5.0)),
             lambda: ('pose', pose_msg(1.0, nan, 0.0)),
             lambda: ('pose', pose_msg(1.0, 1.0, nan)),   # NaN quaternion
+            lambda: ('goal', pose_msg(20.0, 1.0)),       # outside the workspace
         ]
         time.sleep(0.3)
         t0 = time.monotonic()
@@ -174,7 +175,8 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
     def test_5_bad_params_are_fatal(self):
         for i, (arg, name) in enumerate((('_rate:=-5', '~rate'), ('_max_angular:=.nan', '~max_angular'),
                                          ('_goal_tolerance:=0', '~goal_tolerance'),
-                                         ('_timeout:=fast', '~timeout'))):
+                                         ('_timeout:=fast', '~timeout'),
+                                         ('_workspace:=[0, 0, 1]', '~workspace'))):
             p = self._run_node('/bad%d' % i, arg)
             try:
                 out, _ = p.communicate(timeout=15.0)

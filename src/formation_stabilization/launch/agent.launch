@@ -21,6 +21,9 @@
       <param name="seed" value="$(arg seed)"/>
     </node>
     <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
-          respawn="$(arg respawn)"/>
+          respawn="$(arg respawn)">
+      <!-- turtlesim's world: a goal beyond it is not followed -->
+      <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
+    </node>
   </group>
 </launch>

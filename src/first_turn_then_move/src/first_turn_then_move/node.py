@@ -22,9 +22,10 @@ def _frame(name):
 class FirstTurnThenMoveNode(object):
     """Feeds the latest fresh pose and goal to the controller at a fixed ROS-time rate."""
 
-    def __init__(self, controller, frame_id, timeout):
+    def __init__(self, controller, frame_id, timeout, workspace=None):
         self.controller = controller
         self.frame_id = _frame(frame_id)
+        self.workspace = workspace
         self.lock = threading.Lock()
         self.fresh = Freshness(timeout)
         self.pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
@@ -51,6 +52,11 @@ class FirstTurnThenMoveNode(object):
         if not (math.isfinite(p.x) and math.isfinite(p.y)):
             rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: ignoring %s with '
                                    'non-finite position (%r, %r)' % (kind, p.x, p.y))
+            return False
+        ws = self.workspace
+        if kind == GOAL and ws is not None and not (ws[0] <= p.x <= ws[2] and ws[1] <= p.y <= ws[3]):
+            rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: ignoring a goal outside the '
+                                   'workspace %s: (%.3f, %.3f)' % (list(ws), p.x, p.y))
             return False
         return True
 
@@ -126,6 +132,14 @@ def read_params():
             problems.append((name, 'must be finite and > 0, got %r' % (value,)))
     if not isinstance(frame_id, str) or not _frame(frame_id):
         problems.append(('frame_id', 'must be a non-empty frame name, got %r' % (frame_id,)))
+    workspace = rospy.get_param('~workspace', None)
+    if workspace is not None:
+        ok = (isinstance(workspace, list) and len(workspace) == 4
+              and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in workspace)
+              and workspace[0] < workspace[2] and workspace[1] < workspace[3])
+        if not ok:
+            problems.append(('workspace', 'must be [xmin, ymin, xmax, ymax] with finite numbers, '
+                             'xmin < xmax and ymin < ymax, got %r' % (workspace,)))
     if problems:
         for name, reason in problems:
             rospy.logfatal('first_turn_then_move: bad parameter ~%s: %s' % (name, reason))
@@ -133,7 +147,7 @@ def read_params():
     if params['angular_gain'] / rate >= 2.0:
         rospy.logwarn('first_turn_then_move: ~angular_gain / ~rate = %.2f >= 2: the sampled '
                       'heading loop overshoots and may oscillate' % (params['angular_gain'] / rate))
-    return params, float(rate), float(timeout), frame_id
+    return params, float(rate), float(timeout), frame_id, workspace
 
 
 def main():
@@ -148,13 +162,15 @@ def main():
     Private parameters (defaults):
       ~rate (20.0 Hz), ~timeout (1.0 s), ~frame_id ('world'),
       ~max_linear (0.5 m/s), ~max_angular (1.5 rad/s),
-      ~linear_gain (1.0 1/s), ~angular_gain (4.0 1/s),
+      ~linear_gain (3.0 1/s), ~angular_gain (4.0 1/s),
       ~angle_tolerance (0.05 rad), ~reorient_angle (0.35 rad),
-      ~goal_tolerance (0.05 m), ~goal_margin (0.05 m).
+      ~goal_tolerance (0.01 m), ~goal_margin (0.005 m),
+      ~workspace (none; [xmin, ymin, xmax, ymax]: a goal outside it is ignored, so the robot
+      stops when its goal goes stale rather than drive out of the arena).
     """
     rospy.init_node('first_turn_then_move')
-    params, rate_hz, timeout, frame_id = read_params()
-    node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), frame_id, timeout)
+    params, rate_hz, timeout, frame_id, workspace = read_params()
+    node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), frame_id, timeout, workspace)
     # Client shutdown hooks run before rospy closes its connections, so this still goes out.
     rospy.on_shutdown(node.publish)
     rospy.loginfo('first_turn_then_move: %s at %.1f Hz, caps %.2f m/s %.2f rad/s, frame %s'
