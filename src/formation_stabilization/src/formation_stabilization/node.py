@@ -56,7 +56,7 @@ class FormationNode:
         rospy.Service('~set_rotation', SetRotation, self._on_set_rotation)
         self.last_tick = None
         self.last_progress = 0.0
-        self.holding = False
+        self.holding = False   # goals are being published (to log the stop once)
 
     # --- state changes (under the lock) ---------------------------------------------------
     def _select(self, name, z, theta):
@@ -149,8 +149,7 @@ class FormationNode:
                     self.holding = False
                 rospy.logwarn_throttle(5.0, 'goals stopped: silent agents %s' % ', '.join(s[0] for s in stale))
                 return
-            if not self.holding:
-                self.holding = True
+            self.holding = True
             p = self.positions.copy()
             goals = algorithm.update(p, self.a, self.b, self.cfg.h, self.r)
             if self.cfg.workspace is not None:
