@@ -15,12 +15,12 @@ PY      := /usr/bin/python3
 WS      := $(CURDIR)
 ROSENV  := set +u; source $(WS)/devel/setup.bash; set -u
 PKGDIRS := src rosbag_tests
-UNIT    := $(shell find $(PKGDIRS) -type d -path '*/test/unit' 2>/dev/null | sort)
+UNIT    := $(shell find $(PKGDIRS) tools -type d -path '*/test/unit' 2>/dev/null | sort)
 PYSRC   := $(shell find $(PKGDIRS) bench tools -name '*.py' -not -path '*/build/*' 2>/dev/null | sort)
 OUT     := $(WS)/out
 JOBS    ?= 2
 
-.PHONY: all deps build test unit lint rostest demo bench bags pictures clean
+.PHONY: all deps build test test-fresh unit lint rostest demo bench bags pictures clean
 all: build
 
 deps:
@@ -49,6 +49,11 @@ rostest: build
 	  catkin_test_results build/test_results
 
 test: lint unit rostest
+
+# `make test` on a bare Debian 12 root (mmdebstrap + chroot; needs root): a package this machine
+# has but tools/install-deps.sh does not install fails here. Tests the committed HEAD.
+test-fresh:
+	tools/test-fresh.sh
 
 demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)

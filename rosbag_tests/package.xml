@@ -12,6 +12,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>formation_stabilization</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>genpy</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
@@ -19,5 +20,6 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>
