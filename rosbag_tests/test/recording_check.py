@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""rostest: Ctrl-C on a recording roslaunch: every process stops within seconds and the bag is
-complete (no .active file, indexed, every recorded topic present, rosbag check passes)."""
+"""rostest: Ctrl-C on a recording roslaunch: every process of the launch (roslaunch, the master,
+every node, the nested agents launch and its nodes) stops within seconds, and the bag is complete
+(no .active file, indexed, every recorded topic present, rosbag check passes)."""
 import os
 import signal
 import subprocess
@@ -13,7 +14,7 @@ import rosgraph
 import rospy
 import rostest
 
-from formation_stabilization.roslaunch_process import free_port, session_pids
+from formation_stabilization.roslaunch_process import alive, free_port, kill_all, launch_processes
 
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
 
@@ -26,6 +27,16 @@ def started(master_uri):
         return False
 
 
+def _cmdline(pid):
+    try:
+        with open('/proc/%d/cmdline' % pid, 'rb') as f:
+            args = f.read().split(b'\0')
+    except OSError:
+        return str(pid)
+    names = [a.decode() for a in args if a.startswith(b'__name:=')]
+    return ' '.join([os.path.basename(args[1 if args[0].endswith(b'python3') else 0].decode())] + names)
+
+
 class Recording(unittest.TestCase):
     def test_sigint_leaves_a_complete_bag(self):
         tmp = tempfile.mkdtemp(prefix='recording-')
@@ -35,6 +46,7 @@ class Recording(unittest.TestCase):
                                    'bag:=' + bag, 'real_time_factor:=10', 'seed:=2'],
                                   env=env, start_new_session=True, stdout=subprocess.DEVNULL,
                                   stderr=subprocess.DEVNULL)
+        procs = set()
         try:
             deadline = time.monotonic() + 60
             master = env['ROS_MASTER_URI']
@@ -43,19 +55,28 @@ class Recording(unittest.TestCase):
                 self.assertIsNone(launch.poll(), 'roslaunch ended early')
                 time.sleep(0.2)
             time.sleep(2.0)
+            procs = launch_processes(launch.pid)     # roslaunch, the master, every node
+            names = {p: _cmdline(p[0]) for p in procs}
+            self.assertGreater(len(procs), 10, 'the launch should have its master and every node: %s'
+                               % sorted(names.values()))
             t0 = time.monotonic()
             os.killpg(launch.pid, signal.SIGINT)       # what Ctrl-C in the terminal does
-            launch.wait(timeout=STOP_LIMIT)
-            while session_pids(launch.pid):
-                self.assertLess(time.monotonic() - t0, STOP_LIMIT, 'processes left: %s' % session_pids(launch.pid))
-                time.sleep(0.1)
-            rospy.loginfo('every process stopped %.1f s after SIGINT' % (time.monotonic() - t0))
-        finally:   # roslaunch puts each node in a process group of its own: kill the session
-            for pid in session_pids(launch.pid):
-                try:
-                    os.kill(pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
+            stopped = {}                               # process -> seconds after SIGINT
+            while len(stopped) < len(procs) and time.monotonic() - t0 < STOP_LIMIT:
+                launch.poll()                          # reap roslaunch when it ends
+                now = time.monotonic() - t0
+                for p in procs - alive(procs) - set(stopped):
+                    stopped[p] = now
+                time.sleep(0.05)
+            left = procs - set(stopped)
+            timeline = '\n'.join('%5.1f s  %s' % (t, names[p]) for p, t in sorted(stopped.items(), key=lambda kv: kv[1]))
+            self.assertEqual(left, set(), 'processes left %.0f s after SIGINT: %s\nstopped:\n%s'
+                             % (STOP_LIMIT, [names[p] for p in left], timeline))
+            rospy.loginfo('all %d processes stopped %.1f s after SIGINT:\n%s' % (len(procs), max(stopped.values()), timeline))
+        finally:
+            kill_all(launch_processes(launch.pid) | procs)
+            launch.kill()
+            launch.wait()
         self.assertFalse(os.path.exists(bag + '.active'), 'the bag was left unfinished (.active)')
         with rosbag.Bag(bag) as b:                   # raises on an unindexed bag
             topics = b.get_type_and_topic_info().topics

@@ -18,13 +18,14 @@ from formation_stabilization import algorithm
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 A = (np.ones((4, 4)) - np.eye(4)) / 3
 SQUARE = np.array([[0, 0], [0, 3], [3, 3], [3, 0]], float)
+START = np.array([[1.0, 2.0], [8.5, 1.5], [6.0, 9.0], [2.5, 7.0]])
 
 
 class Faults(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.lock = threading.Lock()
-        cls.positions = np.array([[1.0, 2.0], [8.5, 1.5], [6.0, 9.0], [2.5, 7.0]])
+        cls.positions = START.copy()
         cls.silent = set()
         cls.goals, cls.goal_times, cls.logs = {}, {}, []
         for i, a in enumerate(AGENTS):
@@ -58,6 +59,19 @@ class Faults(unittest.TestCase):
         for i, pub in enumerate(cls.pubs):
             if AGENTS[i] not in silent:
                 pub.publish(cls.pose(*pos[i]))
+
+    def change(self, positions=None, silent=None):
+        """Changes what the publisher sends, and puts it back after the test whatever happens
+        (a failed test must not leave the next ones with its positions or silent agents)."""
+        def restore():
+            with self.lock:
+                Faults.positions, Faults.silent = START.copy(), set()
+        self.addCleanup(restore)
+        with self.lock:
+            if positions is not None:
+                Faults.positions = np.array(positions, float)
+            if silent is not None:
+                Faults.silent = set(silent)
 
     def expect(self):
         with self.lock:
@@ -106,19 +120,15 @@ class Faults(unittest.TestCase):
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
 
     def test_3_goals_are_clamped_into_the_workspace(self):
-        with self.lock:
-            Faults.positions = np.array([[0.2, 0.2], [0.3, 0.4], [0.5, 0.3], [0.4, 0.2]])
+        self.change(positions=[[0.2, 0.2], [0.3, 0.4], [0.5, 0.3], [0.4, 0.2]])
         expect = self.expect()
         self.assertTrue((expect < 0).any(), 'the test positions should push a goal out')
         self.assertLess(self.wait_goals(expect.clip(0.0, 11.088889)), 1e-9)
         self.assertTrue(self.wait_log('outside the workspace', 'clamped'))
-        with self.lock:
-            Faults.positions = np.array([[1.0, 2.0], [8.5, 1.5], [6.0, 9.0], [2.5, 7.0]])
 
     def test_4_silent_agent_stops_goals_and_is_named(self):
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
-        with self.lock:
-            Faults.silent = {'turtle2'}
+        self.change(silent={'turtle2'})
         time.sleep(1.0 + 1.0)   # stale_timeout 1 s, then some
         with self.lock:
             last = max(self.goal_times.values())
@@ -127,7 +137,7 @@ class Faults(unittest.TestCase):
             self.assertEqual(max(self.goal_times.values()), last, 'goals still published with turtle2 silent')
         self.assertTrue(self.wait_log('turtle2', 'goals stopped'))
         with self.lock:
-            Faults.silent = set()
+            Faults.silent = set()   # (and again by the cleanup, should an assertion above fail)
             self.goals.clear()
         t = time.monotonic()
         self.assertLess(self.wait_goals(self.expect()), 1e-9)

@@ -55,12 +55,14 @@ class LaunchErrors(unittest.TestCase):
         rospy.loginfo('bad h: launch ended after %.1f s' % took)
 
     def test_agents_not_matching_the_formations_stop_the_launch(self):
-        out, _ = run_launch(self, ['config:=' + self.config(agents=['turtle0', 'turtle1', 'turtle2'])])
+        out, took = run_launch(self, ['config:=' + self.config(agents=['turtle0', 'turtle1', 'turtle2'])])
         self.assertIn('~adjacency: has 4 rows, expected 3', out)
+        rospy.loginfo('agents mismatch: launch ended after %.1f s' % took)
 
     def test_unknown_simulator_stops_the_launch(self):
-        out, _ = run_launch(self, ['sim:=gazebo'])
+        out, took = run_launch(self, ['sim:=gazebo'])
         self.assertIn('unknown sim:=gazebo', out)
+        rospy.loginfo('unknown sim: launch ended after %.1f s' % took)
 
 
 if __name__ == '__main__':

@@ -26,26 +26,68 @@ def start_roslaunch(args, quiet=False):
                             stdout=out, stderr=out)
 
 
-def session_pids(sid):
-    """Processes still alive in session ``sid`` (a launch started by start_roslaunch: roslaunch
-    gives every node a process group of its own, the session holds them all)."""
-    out = subprocess.run(['pgrep', '-s', str(sid)], capture_output=True, text=True).stdout
-    return [int(p) for p in out.split()]
+def _process_table():
+    """{pid: (parent pid, start time in clock ticks, state)} of every process, from /proc."""
+    table = {}
+    for d in os.listdir('/proc'):
+        if not d.isdigit():
+            continue
+        try:
+            with open('/proc/%s/stat' % d) as f:
+                stat = f.read()
+        except OSError:       # gone meanwhile
+            continue
+        fields = stat[stat.rindex(')') + 2:].split()   # the command name may hold spaces
+        table[int(d)] = (int(fields[1]), int(fields[19]), fields[0])
+    return table
+
+
+def launch_processes(pid):
+    """The live processes of the launch whose roslaunch is ``pid``: roslaunch itself and its
+    descendants (nodes, a nested roslaunch's nodes, the master), as a set of (pid, start time).
+
+    roslaunch starts every node in a session of its own (setsid), so neither the launch's
+    session nor its process group holds them: the parent links do, while roslaunch lives.
+    The start time tells a process from a later one that reused its pid."""
+    table = _process_table()
+    children = {}
+    for p, (ppid, _, _) in table.items():
+        children.setdefault(ppid, []).append(p)
+    out, todo = set(), [pid]
+    while todo:
+        p = todo.pop()
+        if p in table and table[p][2] != 'Z':
+            out.add((p, table[p][1]))
+        todo.extend(children.get(p, ()))
+    return out
+
+
+def alive(processes):
+    """Those of ``processes`` (from launch_processes) still running."""
+    table = _process_table()
+    return {(p, t) for p, t in processes if p in table and table[p][1] == t and table[p][2] != 'Z'}
+
+
+def kill_all(processes):
+    """SIGKILL to every one of ``processes`` still running."""
+    for pid, _ in alive(processes):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
 
 
 def stop_roslaunch(proc, timeout=20.0):
-    """Ctrl-C to the whole launch (as a terminal does), then SIGKILL whatever of its session is left."""
+    """Ctrl-C to the whole launch (as a terminal does), then SIGKILL whatever of it is left
+    after ``timeout`` s, nodes included."""
+    procs = launch_processes(proc.pid)
     if proc.poll() is None:
         os.killpg(proc.pid, signal.SIGINT)
         try:
             proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
-            pass
-    for pid in session_pids(proc.pid):
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+            procs |= launch_processes(proc.pid)
+    kill_all(procs)
     proc.wait()
 
 

@@ -137,17 +137,32 @@ def test_vectorised_over_turtles_and_remove():
     assert len(s) == 2 and s.pose(0)[0] == pytest.approx(2.016)
 
 
-def test_same_commands_same_trajectory():
-    def run():
-        s = one()
-        out = []
-        for k in range(500):
-            if k % 50 == 0:
-                s.command(0, 1.0 + 0.1 * k / 50, 0.2, 0.7 - 0.05 * k / 50, now=k * DT)
-            s.step(now=(k + 1) * DT)
-            out.append(s.pose(0))
-        return out
-    assert run() == run()
+def test_steps_hand_worked():
+    """Three steps of v = 1 m/s, w = 0.5 rad/s from the centre, heading 0: turtlesim turns
+    first, then moves along the new heading (theta_k = 0.008 k, x += 0.016 cos theta_k)."""
+    s = one()
+    s.command(0, 1.0, 0.0, 0.5, now=0.0)
+    for k in (1, 2, 3):
+        s.step(now=k * DT)
+    x, y, theta, lin, ang = s.pose(0)
+    assert theta == pytest.approx(0.024, abs=1e-15)
+    assert x == pytest.approx(CENTER + 0.016 * (math.cos(0.008) + math.cos(0.016) + math.cos(0.024)), abs=1e-12)
+    assert y == pytest.approx(CENTER + 0.016 * (math.sin(0.008) + math.sin(0.016) + math.sin(0.024)), abs=1e-12)
+    assert (lin, ang) == (1.0, 0.5)
+
+
+def test_lateral_velocity_and_timeout_hand_worked():
+    """linear.y moves the turtle sideways (to its left); a command older than 1 s stops it."""
+    s = one(theta=PI / 2)                       # facing +y: its left is -x
+    s.command(0, 0.0, 2.0, 0.0, now=0.0)
+    s.step(now=DT)
+    x, y, _, lin, _ = s.pose(0)
+    assert x == pytest.approx(CENTER - 2.0 * DT, abs=1e-9) and y == pytest.approx(CENTER, abs=1e-7)
+    assert lin == 2.0
+    s.step(now=1.0)                             # exactly 1 s old: still acting
+    s.step(now=1.0 + DT)                        # older: stopped, and the turtle stays
+    x2, y2, _, lin2, _ = s.pose(0)
+    assert x2 == pytest.approx(CENTER - 4.0 * DT, abs=1e-9) and lin2 == 0.0
 
 
 @pytest.mark.parametrize('v, ok', [(1.0, True), (-1e6, True), (float('nan'), False),

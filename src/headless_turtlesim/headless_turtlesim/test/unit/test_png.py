@@ -29,9 +29,6 @@ def test_png_roundtrip(tmp_path):
     rows = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(500, 1 + 1500)
     assert (rows[:, 0] == 0).all()
     assert (rows[:, 1:].reshape(500, 500, 3) == img).all()
-    try:
-        from PIL import Image
-    except ImportError:
-        return
+    from PIL import Image   # python3-pil: a declared test dependency, installed by install-deps
     with Image.open(str(path)) as im:
         assert im.size == (500, 500) and im.getpixel((20, 10)) == (1, 2, 3)
