@@ -17,6 +17,10 @@ import rostest
 from formation_stabilization.roslaunch_process import alive, free_port, kill_all, launch_processes
 
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
+# The launch runs at real time, as a user's does by default. At 10x (as this test once ran) its
+# own simulator keeps a core busy until it exits, and the stop is a chain run one after another
+# (the nodes, then the nested agents roslaunch, rosout, the master, roslaunch itself): with a
+# neighbour test on the other core that chain took up to 12.5 s here, against 4-8 s at 1x.
 
 
 def started(master_uri):
@@ -43,7 +47,7 @@ class Recording(unittest.TestCase):
         bag = os.path.join(tmp, 'square.bag')
         env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port(), ROS_LOG_DIR=tmp)
         launch = subprocess.Popen(['roslaunch', 'formation_stabilization', 'square.launch', 'record:=true',
-                                   'bag:=' + bag, 'real_time_factor:=10', 'seed:=2'],
+                                   'bag:=' + bag, 'real_time_factor:=1', 'seed:=2'],
                                   env=env, start_new_session=True, stdout=subprocess.DEVNULL,
                                   stderr=subprocess.DEVNULL)
         procs = set()
