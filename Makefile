@@ -16,7 +16,7 @@ WS      := $(CURDIR)
 ROSENV  := set +u; source $(WS)/devel/setup.bash; set -u
 PKGDIRS := src rosbag_tests
 UNIT    := $(shell find $(PKGDIRS) tools -type d -path '*/test/unit' 2>/dev/null | sort)
-PYSRC   := $(shell find $(PKGDIRS) bench tools -name '*.py' -not -path '*/build/*' 2>/dev/null | sort)
+PYSRC   := conftest.py $(shell find $(PKGDIRS) bench tools -name '*.py' -not -path '*/build/*' 2>/dev/null | sort)
 OUT     := $(WS)/out
 JOBS    ?= 2
 

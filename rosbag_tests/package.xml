@@ -21,5 +21,6 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

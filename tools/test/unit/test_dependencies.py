@@ -103,15 +103,30 @@ def owning_package(path, pkgs):
     return None
 
 
-@functools.lru_cache(maxsize=None)
+_OWNERS = {}
+
+
+def dpkg_owners(paths):
+    """Looks up the Debian packages owning ``paths`` (and their real paths) with one ``dpkg -S``
+    call (dpkg reads its whole file database each time: one call per path took a minute on a
+    loaded machine), and remembers them."""
+    todo = sorted({q for p in paths for q in (p, os.path.realpath(p))} - set(_OWNERS))
+    if todo:
+        r = subprocess.run(['dpkg', '-S'] + todo, capture_output=True, text=True)
+        for line in r.stdout.splitlines():
+            if ': ' not in line or line.startswith('diversion '):
+                continue
+            owners, path = line.rsplit(': ', 1)   # "pkg[:arch][, pkg2]: /path"
+            if path in todo:
+                _OWNERS[path] = {o.strip().split(':')[0] for o in owners.split(',')}
+        for path in todo:
+            _OWNERS.setdefault(path, None)
+
+
 def dpkg_owner(path):
-    for p in (path, os.path.realpath(path)):
-        r = subprocess.run(['dpkg', '-S', p], capture_output=True, text=True)
-        if r.returncode == 0:
-            # "pkg[:arch][, pkg2]: /path" (diversions aside)
-            owners = r.stdout.splitlines()[0].rsplit(': ', 1)[0]
-            return {o.strip().split(':')[0] for o in owners.split(',')}
-    return None
+    """The Debian packages owning ``path`` (or its real path), or None."""
+    dpkg_owners([path])
+    return _OWNERS[path] or _OWNERS[os.path.realpath(path)]
 
 
 def module_file(name):
@@ -182,6 +197,11 @@ def third_party_uses():
             if m in sys.stdlib_module_names or m in local:
                 continue
             uses.append((f, m))
+    files = [module_file(m) for m in {m for _, m in uses} | set(RUN_MODULES)]
+    files += [shutil.which(c, path='/usr/bin:/bin') for c in COMMANDS]
+    files += ['/usr/share/%s/package.xml' % key for _, deps in pkgs.values() for keys in deps.values()
+              for key in keys]
+    dpkg_owners([f for f in files if f and os.path.exists(f)])
     return pkgs, uses
 
 
