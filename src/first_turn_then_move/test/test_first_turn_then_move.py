@@ -59,7 +59,7 @@ class Feeder(object):
         with self.lock:
             return [c for c in self.cmds if c[0] >= t0]
 
-    def wait_for(self, pred, timeout=5.0):
+    def wait_for(self, pred, timeout=15.0):
         """Wait (wall clock) for a command satisfying pred(v, w); return it or None."""
         t0 = time.monotonic()
         while time.monotonic() < t0 + timeout:

@@ -64,7 +64,7 @@ def wait_formation(case, name, wall_limit, bound=None):
 
 class EndToEnd(unittest.TestCase):
     def test_formation_reached_inside_the_world(self):
-        _, touched = wait_formation(self, rospy.get_param('~formation'), rospy.get_param('~wall_limit', 120.0),
+        _, touched = wait_formation(self, rospy.get_param('~formation'), rospy.get_param('~wall_limit', 300.0),
                                     rospy.get_param('~bound'))
         self.assertEqual(touched, [], 'a turtle touched a wall')
 

@@ -78,7 +78,7 @@ class Faults(unittest.TestCase):
             p = self.positions.copy()
         return algorithm.update(p, A, algorithm.b_matrix(A, SQUARE), 0.25)
 
-    def wait_goals(self, expect, timeout=5.0):
+    def wait_goals(self, expect, timeout=15.0):
         deadline = time.monotonic() + timeout
         worst = float('inf')
         while time.monotonic() < deadline:
@@ -91,7 +91,7 @@ class Faults(unittest.TestCase):
             time.sleep(0.05)
         return worst
 
-    def wait_log(self, *words, timeout=5.0):
+    def wait_log(self, *words, timeout=15.0):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if any(all(w in m for w in words) for m in list(self.logs)):

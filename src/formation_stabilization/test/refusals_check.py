@@ -28,7 +28,7 @@ class RefusalTest(unittest.TestCase):
     def _collect(self, batch):
         for case, param, p in batch:
             try:
-                out, _ = p.communicate(timeout=30)
+                out, _ = p.communicate(timeout=120)   # a bound for a node that never exits; start-up on a loaded machine took over 30 s
             except subprocess.TimeoutExpired:
                 p.kill()
                 self.fail('%s: the node did not exit (it accepted the configuration)' % case)

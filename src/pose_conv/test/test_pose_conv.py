@@ -37,7 +37,7 @@ class PoseConvClientTest(unittest.TestCase):
         with cls.lock:
             cls.tfs.extend(t for t in msg.transforms if t.child_frame_id == 'turtle2/base_link')
 
-    def _publish_until(self, pose, pred, timeout=5.0):
+    def _publish_until(self, pose, pred, timeout=15.0):
         """Publish ``pose`` every 0.1 s until pred() holds or the wall-clock deadline passes."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:

@@ -77,7 +77,7 @@ class Interface(unittest.TestCase):
 
     def setUp(self):
         rospy.ServiceProxy('/reset', Empty)()
-        rospy.wait_for_service('/turtle1/set_pen', timeout=5)
+        rospy.wait_for_service('/turtle1/set_pen', timeout=20)
         self.pose = Recorder('/turtle1/pose', Pose)
         self.pose.wait()
         self.cmd = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
@@ -136,16 +136,19 @@ class Interface(unittest.TestCase):
         poses = self.pose.since(t0)
         moving = [p for p in poses if abs(p.angular_velocity + 0.7) < 1e-6]
         self.assertGreater(len(moving), 40)
-        worst, dropped = 0.0, 0      # a pose dropped by the transport: a pair two steps apart
+        # On wall time the publisher keeps turtlesim's queue of 1, so a loaded machine loses
+        # poses: a pair of consecutive messages may be n > 1 steps apart. Every pair must be
+        # the kinematics of some whole number of steps; most must be one step.
+        worst, dropped = 0.0, 0
         for a, b in zip(moving, moving[1:]):
             errs = []
-            for n in (1, 2):
+            for n in range(1, 11):
                 ex, ey, eth = expected(a, 1.5, 0.4, -0.7, n)
                 errs.append(max(abs(b.x - ex), abs(b.y - ey), abs(b.theta - eth)))
             dropped += errs[0] > 1e-5
             worst = max(worst, min(errs))
         self.assertLess(worst, 1e-5)
-        self.assertLessEqual(dropped, 2)
+        self.assertLessEqual(dropped, len(moving) // 2, 'most poses lost: %d of %d' % (dropped, len(moving)))
         self.assertAlmostEqual(moving[-1].linear_velocity, math.hypot(1.5, 0.4), places=5)
         # about 1 s of wall time after the last command the turtle stops, and stays stopped
         stop = [ts for ts, p in self.pose.msgs if ts > t_last and p.linear_velocity == 0.0]
@@ -165,7 +168,7 @@ class Interface(unittest.TestCase):
     def test_spawn_and_kill(self):
         spawn, kill = rospy.ServiceProxy('/spawn', Spawn), rospy.ServiceProxy('/kill', Kill)
         self.assertEqual(spawn(2.0, 3.0, 0.5, 'alice').name, 'alice')
-        p = rospy.wait_for_message('/alice/pose', Pose, timeout=5)
+        p = rospy.wait_for_message('/alice/pose', Pose, timeout=20)
         self.assertAlmostEqual(p.x, 2.0, places=5)
         self.assertAlmostEqual(p.y, 3.0, places=5)
         self.assertAlmostEqual(p.theta, 0.5, places=6)

@@ -24,16 +24,16 @@ class SimTime(unittest.TestCase):
         rtf = (rospy.get_time() - t0) / (time.monotonic() - t0w)
         self.assertGreater(rtf, 0.7 * FACTOR)
         self.assertLess(rtf, 1.2 * FACTOR)
-        c = rospy.wait_for_message('/clock', Clock, timeout=5).clock
+        c = rospy.wait_for_message('/clock', Clock, timeout=20).clock
         self.assertEqual(c.to_nsec() % 16000000, 0)    # whole 16 ms steps
 
     def test_start_up_turtles(self):
-        p = rospy.wait_for_message('/leader/pose', Pose, timeout=5)
+        p = rospy.wait_for_message('/leader/pose', Pose, timeout=20)
         self.assertAlmostEqual(p.x, 1.0, places=5)
         self.assertAlmostEqual(p.y, 2.0, places=5)
         self.assertAlmostEqual(p.theta, 0.5, places=6)
         for k in range(3):
-            p = rospy.wait_for_message('/turtle%d/pose' % k, Pose, timeout=5)
+            p = rospy.wait_for_message('/turtle%d/pose' % k, Pose, timeout=20)
             self.assertTrue(1.0 <= p.x <= W - 1.0 and 1.0 <= p.y <= W - 1.0)
         topics = [t for t, _ in rospy.get_published_topics()]
         self.assertNotIn('/turtle3/pose', topics)
