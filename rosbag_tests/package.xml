@@ -11,6 +11,8 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>formation_stabilization</exec_depend>
+  <exec_depend>first_turn_then_move</exec_depend>   <!-- plot_bag: the controller's speed limit -->
+  <exec_depend>headless_turtlesim</exec_depend>     <!-- plot_bag: the world, its step, the default pose -->
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
