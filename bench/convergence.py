@@ -41,7 +41,7 @@ def main():
     print('| graph | formation | h | contraction per step | iterations to 1e-6: median | max |')
     print('|---|---|---|---|---|---|')
     for gname, a in graphs(cfg.adjacency):
-        h_best, _ = alg.optimal_h(a)
+        h_best = alg.optimal_h(a).h
         for fname, z in sorted(cfg.formations.items()):
             for h in (cfg.h, h_best):
                 steps = []

@@ -9,6 +9,8 @@ agent i senses agent j). With D_out = diag(row sums of A) and L = D_out - A:
 The iteration converges from any start to Z* rotated by R and translated, for 0 < h < 1, exactly
 when the graph has a globally reachable node (Cortés, Automatica 45(12):2754-2762, 2009).
 """
+from typing import NamedTuple
+
 import numpy as np
 
 
@@ -97,16 +99,49 @@ def contraction(a, h):
     return float(np.max(np.abs(1.0 - h * kappa)))
 
 
+# A usable h to report when the contraction keeps falling up to h -> 1, which (0, 1) excludes.
+USABLE_H_BELOW_LIMIT = 0.99
+# A minimiser this close to 1 is the limit h -> 1 (the search ends within its tol of it).
+LIMIT_TOL = 1e-6
+
+
+class BestH(NamedTuple):
+    """What ``optimal_h`` found.
+
+    h         the h in (0, 1) to use: the minimiser of the contraction, or, when ``at_limit``,
+              USABLE_H_BELOW_LIMIT
+    rho       contraction(a, h) at that h
+    at_limit  True when the contraction keeps falling as h -> 1: the best h is at the limit, which
+              is not allowed, and no h in (0, 1) reaches ``rho_inf``
+    rho_inf   the infimum of the contraction over (0, 1): rho itself unless at_limit, else its
+              limit as h -> 1
+    """
+    h: float
+    rho: float
+    at_limit: bool
+    rho_inf: float
+
+    def describe(self):
+        """One phrase for a log line."""
+        if not self.at_limit:
+            return 'best h=%.3f gives %.3f' % (self.h, self.rho)
+        return ('best h is at the limit h -> 1, which is not allowed: the contraction falls '
+                'towards %.3f there; h=%g gives %.3f' % (self.rho_inf, self.h, self.rho))
+
+
 def optimal_h(a, tol=1e-12):
-    """The h in (0, 1) that minimises ``contraction(a, h)``, and that contraction.
+    """The h in (0, 1) that minimises ``contraction(a, h)``, and that contraction, as a BestH.
 
     The contraction is a maximum of |1 - h kappa_k|, each convex in h, so it is convex and a
-    ternary search finds its minimum. When the infimum is at h -> 1 (not allowed) the search
-    returns a value just below 1.
+    ternary search finds its minimum on [0, 1]. When that minimum is at h = 1, the end (0, 1)
+    excludes (the contraction still falls as h -> 1; for a real spectrum, when the eigenvalues
+    mu of D^-1 A have mu_2 + mu_n >= 0, so that h* = 2 / (2 - mu_2 - mu_n) >= 1, as for the
+    3-regular edge graph of the truncated icosahedron), the result says so (``at_limit``) and gives the infimum and the contraction
+    at USABLE_H_BELOW_LIMIT instead of an h that is not allowed.
     """
     kappa = _iteration_spectrum(a)
     if kappa.size == 0:
-        return 0.5, 0.0
+        return BestH(0.5, 0.0, False, 0.0)
 
     def rho(h):
         return float(np.max(np.abs(1.0 - h * kappa)))
@@ -118,8 +153,10 @@ def optimal_h(a, tol=1e-12):
             hi = m2
         else:
             lo = m1
-    h = min((lo + hi) / 2, 1.0 - 1e-9)
-    return h, rho(h)
+    h = (lo + hi) / 2
+    if 1.0 - h < LIMIT_TOL:
+        return BestH(USABLE_H_BELOW_LIMIT, rho(USABLE_H_BELOW_LIMIT), True, rho(1.0))
+    return BestH(h, rho(h), False, rho(h))
 
 
 def iterate(p, a, z, h, r=None, tol=1e-6, max_steps=100000):

@@ -217,10 +217,10 @@ def main():
     for name in cfg.anchors:
         rospy.loginfo('agent %s has no neighbours: it holds its position and anchors the formation' % name)
     rho = algorithm.contraction(cfg.adjacency, cfg.h)
-    h_best, rho_best = algorithm.optimal_h(cfg.adjacency)
+    best = algorithm.optimal_h(cfg.adjacency)
     rospy.loginfo("formation_stabilization: %d agents, formation '%s', h=%g (contraction %.3f per step; "
-                  "best h=%.3f gives %.3f), theta=%g, %g Hz"
-                  % (cfg.n, cfg.formation, cfg.h, rho, h_best, rho_best, cfg.theta, cfg.rate))
+                  "%s), theta=%g, %g Hz"
+                  % (cfg.n, cfg.formation, cfg.h, rho, best.describe(), cfg.theta, cfg.rate))
     node = FormationNode(cfg)
     rate = rospy.Rate(cfg.rate)
     while not rospy.is_shutdown():

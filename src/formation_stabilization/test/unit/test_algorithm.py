@@ -78,8 +78,8 @@ def test_shape_error_shrinks_by_two_thirds_per_step():
 
 def test_report_graph_diagnostics():
     assert alg.contraction(A4, 0.25) == pytest.approx(2.0 / 3.0, abs=1e-12)
-    h, rho = alg.optimal_h(A4)
-    assert h == pytest.approx(0.75, abs=1e-6) and rho == pytest.approx(0.0, abs=1e-6)
+    h, rho, at_limit, _ = alg.optimal_h(A4)
+    assert h == pytest.approx(0.75, abs=1e-6) and rho == pytest.approx(0.0, abs=1e-6) and not at_limit
     p, steps = alg.iterate(np.random.default_rng(5).uniform(0, 11, (4, 2)), A4, SQUARE, 0.75)
     assert steps == 1
 
@@ -107,8 +107,8 @@ def _path(n):
 ], ids=['undirected ring', 'path', 'directed ring'])
 def test_contraction_table_of_the_reference(a, rho025, h_best, rho_best):
     assert alg.contraction(a, 0.25) == pytest.approx(rho025, abs=1e-3)
-    h, rho = alg.optimal_h(a)
-    assert h == pytest.approx(h_best, abs=1e-3) and rho == pytest.approx(rho_best, abs=1e-3)
+    h, rho, at_limit, _ = alg.optimal_h(a)
+    assert h == pytest.approx(h_best, abs=1e-3) and rho == pytest.approx(rho_best, abs=1e-3) and not at_limit
 
 
 def test_anchor_holds_and_others_form_around_it():
@@ -195,3 +195,66 @@ def unrooted_digraphs(draw):
 @given(a=unrooted_digraphs())
 def test_no_globally_reachable_node_found_when_there_is_none(a):
     assert alg.globally_reachable_nodes(a) == []
+
+
+# --- optimal_h when the best h is at the limit h -> 1 ------------------------------------------
+
+def _truncated_icosahedron():
+    """Adjacency (60 x 60, unit weights) of the truncated icosahedron's edge graph, the shape of
+    the paper's 60-agent simulation. Its vertices are the icosahedron's directed edges (v, w)
+    (the point 2/3 of the way from w to v); (v, w) is joined to (w, v) and to the (v, u) whose u
+    neighbours w (the pentagon around v)."""
+    phi = (1 + 5 ** 0.5) / 2
+    ico = []
+    for s1 in (-1, 1):
+        for s2 in (-1, 1):
+            ico += [(0, s1, s2 * phi), (s1, s2 * phi, 0), (s2 * phi, 0, s1)]
+    ico = np.array(ico, float)
+    near = np.isclose(np.linalg.norm(ico[:, None] - ico[None], axis=2), 2.0)
+    darts = [(v, w) for v in range(12) for w in range(12) if near[v, w]]
+    index = {d: k for k, d in enumerate(darts)}
+    a = np.zeros((len(darts), len(darts)))
+    for (v, w), k in index.items():
+        a[k, index[(w, v)]] = 1
+        for u in np.flatnonzero(near[v] & near[w]):
+            a[k, index[(v, u)]] = 1
+    points = np.array([(2 * ico[v] + ico[w]) / 3 for v, w in darts])
+    return a, points
+
+
+def test_truncated_icosahedron_graph():
+    a, points = _truncated_icosahedron()
+    assert a.shape == (60, 60) and (a == a.T).all()
+    assert (a.sum(axis=1) == 3).all() and a.sum() / 2 == 90          # 3-regular, 90 edges
+    i, j = np.nonzero(np.triu(a))                                     # an Archimedean solid:
+    lengths = np.linalg.norm(points[i] - points[j], axis=1)           # every edge alike long
+    assert np.allclose(lengths, lengths[0])
+    assert alg.globally_reachable_nodes(a) == list(range(60))
+
+
+def test_optimal_h_at_the_limit_says_so():
+    """The contraction of the truncated icosahedron keeps falling as h -> 1."""
+    a, _ = _truncated_icosahedron()
+    grid = np.linspace(0.5, 0.999999, 200)
+    assert (np.diff([alg.contraction(a, h) for h in grid]) < 0).all()
+    best = alg.optimal_h(a)
+    h, rho = best[0], best[1]
+    assert '%.3f' % h != '1.000'                 # what the node logged: an h it does not accept
+    assert rho == pytest.approx(alg.contraction(a, h), abs=1e-12)
+    assert best.at_limit
+    assert 0 < best.h < 1 and best.h == alg.USABLE_H_BELOW_LIMIT    # an h the node accepts
+    assert best.rho == pytest.approx(alg.contraction(a, best.h), abs=1e-12)
+    # The infimum, lim h->1: 1 - kappa_2 with kappa_2 = 1 - mu_2, mu_2 = 2.7566/3 the second
+    # largest eigenvalue of D^-1 A (C60's second adjacency eigenvalue over its degree).
+    mu = np.sort(np.linalg.eigvalsh(a / 3))
+    assert best.rho_inf == pytest.approx(mu[-2], abs=1e-9) and best.rho_inf == pytest.approx(0.9189, abs=1e-4)
+    assert best.rho_inf < best.rho < alg.contraction(a, 0.25)
+    text = best.describe()
+    assert 'h -> 1' in text and 'not allowed' in text and '%.3f' % best.rho_inf in text
+    assert 'h=1.000' not in text and 'h=0.99 gives %.3f' % best.rho in text
+
+
+def test_optimal_h_inside_the_interval_is_not_at_the_limit():
+    best = alg.optimal_h(A4)
+    assert not best.at_limit and best.rho_inf == best.rho
+    assert best.describe() == 'best h=0.750 gives 0.000'
