@@ -6,7 +6,9 @@ moves turtlesim's default ``turtle1`` where agent turtle1 belongs (or removes it
 has that name) and calls ``spawn`` for every other agent. It then watches the
 agents' poses: when one agent's has not arrived for ``~restart_after`` wall seconds while the simulator
 offers ``spawn`` again (a respawned simulator has none of them but turtle1), it spawns them
-again where they last were. A spawn that fails (a name the simulator refuses, say) is fatal:
+again where they last were; when agent turtle1 reports turtlesim's default pose (the centre,
+heading 0: a respawned simulator's own turtle1), it moves it back where it last was. A spawn
+that fails (a name the simulator refuses, say) is fatal:
 with required="true" in the launch file the whole launch stops with the reason.
 
 Private parameters:
@@ -29,6 +31,17 @@ from turtlesim.msg import Pose
 from turtlesim.srv import Kill, SetPen, Spawn, TeleportAbsolute
 
 from formation_stabilization.launching import spawn_poses
+from headless_turtlesim.kinematics import CENTER
+
+# turtlesim's own turtle1 starts here (turtlesim and headless_turtlesim alike); our turtle1 is
+# put elsewhere, and in float32 it is never driven back onto exactly this pose.
+DEFAULT_POSE = (CENTER, CENTER, 0.0)
+DEFAULT_POSE_TOL = 1e-5
+
+
+def at_default_pose(x, y, theta):
+    """True for turtlesim's default pose of its own turtle1."""
+    return all(abs(v - d) < DEFAULT_POSE_TOL for v, d in zip((x, y, theta), DEFAULT_POSE))
 
 
 def fatal(msg):
@@ -44,6 +57,7 @@ class Spawner:
         self.lock = threading.Lock()
         self.timeout = timeout
         self.tracking = False   # poses count only once our agents are in (not turtlesim's default turtle1)
+        self.displaced = False  # agent turtle1 reported turtlesim's default pose: a new simulator's own
         for name in agents:
             rospy.Subscriber('%s/pose' % name, Pose, self._on_pose, name, queue_size=1)
 
@@ -51,8 +65,13 @@ class Spawner:
         if not self.tracking:
             return
         with self.lock:
-            self.last[name] = (msg.x, msg.y, msg.theta)
             self.seen[name] = time.monotonic()
+            if name == 'turtle1' and at_default_pose(msg.x, msg.y, msg.theta):
+                # A restarted simulator's own turtle1, not where ours was: keep our last pose,
+                # for watch() to move it back there.
+                self.displaced = True
+                return
+            self.last[name] = (msg.x, msg.y, msg.theta)
 
     def spawn(self, names, strict):
         """Spawns ``names`` at their last poses. ``strict``: a refusal is fatal (start-up)."""
@@ -65,6 +84,8 @@ class Spawner:
         names = list(names)
         if 'turtle1' in names and self._move_default_turtle():
             names.remove('turtle1')
+            with self.lock:
+                self.displaced = False
         elif 'turtle1' not in self.agents:
             try:
                 kill('turtle1')   # turtlesim's default turtle (absent when told ~spawn or ~random_spawn)
@@ -110,15 +131,21 @@ class Spawner:
             with self.lock:
                 now = time.monotonic()
                 silent = [a for a in self.agents if now - self.seen[a] >= restart_after]
-            if not silent:
+                displaced = self.displaced
+            if not silent and not displaced:
                 continue
             try:
                 rospy.wait_for_service('spawn', timeout=0.5)
             except rospy.ROSException:
                 continue                  # no simulator (yet): nothing to do
-            rospy.logwarn('spawn_agents: no pose from %s for %.1f s while the simulator is up (it restarted, '
-                          'or they were killed): spawning them where they last were'
-                          % (', '.join(silent), restart_after))
+            if silent:
+                rospy.logwarn('spawn_agents: no pose from %s for %.1f s while the simulator is up (it restarted, '
+                              'or they were killed): spawning them where they last were'
+                              % (', '.join(silent), restart_after))
+            if displaced and 'turtle1' not in silent:
+                rospy.logwarn('spawn_agents: turtle1 is at turtlesim\'s default pose (the simulator restarted): '
+                              'moving it back where it last was')
+                silent.append('turtle1')
             self.spawn(silent, strict=False)
 
 
