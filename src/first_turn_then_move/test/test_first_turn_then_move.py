@@ -179,7 +179,7 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
                                          ('_workspace:=[0, 0, 1]', '~workspace'))):
             p = self._run_node('/bad%d' % i, arg)
             try:
-                out, _ = p.communicate(timeout=15.0)
+                out, _ = p.communicate(timeout=60.0)
             except subprocess.TimeoutExpired:
                 p.kill()
                 self.fail('node with %s did not exit' % arg)
@@ -191,9 +191,10 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
         p = self._run_node('/shut')
         try:
             feed.pose, feed.goal = (1.0, 1.0, 0.0), (9.0, 1.0)
-            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=10.0), 'never drove')
+            # wall-clock bounds of failures only: a node started on a loaded machine took over 10 s
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=60.0), 'never drove')
             p.send_signal(signal.SIGINT)
-            p.communicate(timeout=10.0)
+            p.communicate(timeout=30.0)
         finally:
             if p.poll() is None:
                 p.kill()
@@ -229,24 +230,25 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
         threading.Thread(target=run_clock, daemon=True).start()
         p = self._run_node('/jump')
         try:
-            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=10.0), 'never drove')
+            # wall-clock bounds of failures only: a node started on a loaded machine took over 10 s
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=60.0), 'never drove')
             publish['on'] = False
             sim['t'] = 5.0
             t0 = time.monotonic()
-            self.assertIsNotNone(feed.wait_for(lambda v, w: v == 0.0, timeout=2.0),
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v == 0.0, timeout=10.0),
                                  'kept driving on data from before the time jump')
             time.sleep(0.5)
             after = [c for c in feed.since(t0)]
             self.assertTrue(after[-5:] and all(v == 0.0 for _, v, _w in after[-5:]))
             publish['on'] = True
-            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=3.0),
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=15.0),
                                  'did not resume on fresh data')
         finally:
             sim['run'] = False
             rospy.set_param('/use_sim_time', False)
             p.send_signal(signal.SIGINT)
             try:
-                p.communicate(timeout=10.0)
+                p.communicate(timeout=30.0)
             except subprocess.TimeoutExpired:
                 p.kill()
 
