@@ -18,7 +18,14 @@ from bad_configs import default_config  # noqa: E402
 from formation_stabilization.roslaunch_process import free_port, stop_roslaunch  # noqa: E402
 
 
-def run_launch(case, args, limit=90.0):
+# The whole launch from `roslaunch` to its end: a master, the parameters, six processes, the
+# refusing node's start-up and fatal, then the stop of all. Measured on this 2-core machine
+# beside other test suites (load average 17-28): 7.7-36 s, typically 12-18 s. A launch that
+# does not stop by itself never ends; 60 s tells the two apart with room for a loaded machine.
+LIMIT = 60.0
+
+
+def run_launch(case, args, limit=LIMIT):
     """Runs square.launch on a private master until it ends by itself; fails ``case`` if it
     is still running after ``limit`` wall seconds. Returns (output, seconds it took)."""
     env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port())
