@@ -8,8 +8,62 @@ agent i senses agent j). With D_out = diag(row sums of A) and L = D_out - A:
 
 The iteration converges from any start to Z* rotated by R and translated, for 0 < h < 1, exactly
 when the graph has a globally reachable node (Cortés, Automatica 45(12):2754-2762, 2009).
+
+A may be a dense array (or nested lists) or a ``scipy.sparse`` matrix or array: ``update``,
+``b_matrix``, ``laplacian``, ``out_degrees`` and ``globally_reachable_nodes`` then cost O(n + edges)
+and give the dense results (to rounding). ``use_sparse`` is the rule the node follows to choose.
 """
 import numpy as np
+
+try:
+    import scipy.sparse as _sp
+    from scipy.sparse.csgraph import connected_components as _components
+except ImportError:  # dense only: a sparse A cannot exist without scipy anyway
+    _sp = None
+
+# use_sparse: from this many agents, and at most this fraction of the n^2 entries non-zero.
+# Measured with bench/algorithm_step.py (see the README): a sparse step is slower than a dense one
+# below about 100 agents (scipy's per-call overhead, ~20 us, against a tiny BLAS product), and at
+# any n once more than about a quarter of the entries are edges (CSR reads an index per weight).
+SPARSE_MIN_AGENTS = 100
+SPARSE_MAX_DENSITY = 0.1
+# contraction() of a sparse A makes it dense and takes its whole spectrum, O(n^3): refused above
+# this many agents (a dense A is taken as it comes).
+SPECTRUM_MAX_AGENTS = 2000
+
+
+def is_sparse(a):
+    """True for a scipy.sparse matrix or array."""
+    return _sp is not None and _sp.issparse(a)
+
+
+def _csr(a):
+    """A as CSR float64, without copying when it already is one."""
+    if a.format != 'csr' or a.dtype != np.float64:
+        a = a.tocsr().astype(np.float64)
+    return a
+
+
+def edge_count(a):
+    """Number of edges: the non-zero weights."""
+    if is_sparse(a):
+        a = _csr(a)
+        return int(np.count_nonzero(a.data))
+    return int(np.count_nonzero(np.asarray(a, dtype=float)))
+
+
+def use_sparse(n, edges):
+    """The node's rule: a sparse adjacency when the graph is large (n >= SPARSE_MIN_AGENTS) and
+    sparse (edges <= SPARSE_MAX_DENSITY * n^2); dense otherwise."""
+    return _sp is not None and n >= SPARSE_MIN_AGENTS and edges <= SPARSE_MAX_DENSITY * n * n
+
+
+def preferred(a):
+    """A in the representation ``use_sparse`` picks for it (CSR or a dense float array)."""
+    n = a.shape[0] if is_sparse(a) else np.asarray(a).shape[0]
+    if use_sparse(n, edge_count(a)):
+        return _csr(a) if is_sparse(a) else _sp.csr_matrix(np.asarray(a, dtype=float))
+    return a.toarray().astype(float) if is_sparse(a) else np.asarray(a, dtype=float)
 
 
 def rotation_2d(theta):
@@ -20,18 +74,34 @@ def rotation_2d(theta):
 
 def out_degrees(a):
     """The diagonal of D_out: each agent's weighted out-degree (row sum of A)."""
+    if is_sparse(a):
+        # Each row's stored weights summed by numpy's pairwise reduction, as a dense row is (a
+        # sparse product sums them one after the other: n times the rounding error).
+        a = _csr(a)
+        d = np.zeros(a.shape[0])
+        full = np.diff(a.indptr) > 0
+        if a.nnz:
+            d[full] = np.add.reduceat(a.data, a.indptr[:-1][full])
+        return d
     return np.asarray(a, dtype=float).sum(axis=1)
 
 
 def laplacian(a):
-    """L = D_out - A."""
+    """L = D_out - A (CSR when A is sparse)."""
+    if is_sparse(a):
+        a = _csr(a)
+        return (_sp.diags(out_degrees(a), format='csr') - a).tocsr()
     a = np.asarray(a, dtype=float)
     return np.diag(a.sum(axis=1)) - a
 
 
 def b_matrix(a, z):
-    """Equation (2): b = (L (x) I_d) Z*, computed directly as L Z* with agents as rows."""
-    return laplacian(a) @ np.asarray(z, dtype=float)
+    """Equation (2): b = (L (x) I_d) Z*, computed directly as L Z* = D_out Z* - A Z* with agents
+    as rows (the diagonal kept out of the sum, so a dense and a sparse A round alike)."""
+    z = np.asarray(z, dtype=float)
+    if not is_sparse(a):
+        a = np.asarray(a, dtype=float)
+    return out_degrees(a)[:, None] * z - a @ z
 
 
 def update(p, a, b, h, r=None):
@@ -41,13 +111,19 @@ def update(p, a, b, h, r=None):
     neighbours (d_i = 0) holds its position: it anchors the formation.
     """
     p = np.asarray(p, dtype=float)
-    a = np.asarray(a, dtype=float)
+    if is_sparse(a):
+        a = _csr(a)
+        ap, d = a @ p, out_degrees(a)
+    else:
+        a = np.asarray(a, dtype=float)
+        ap, d = a @ p, a.sum(axis=1)
     b = np.asarray(b, dtype=float)
     rb = b if r is None else b @ np.asarray(r, dtype=float).T
-    d = a.sum(axis=1)
     anchored = d == 0
     scale = np.divide(h, d, out=np.zeros_like(d), where=~anchored)
-    new = (1.0 - h) * p + scale[:, None] * (a @ p + rb)
+    new = ap + rb
+    new *= scale[:, None]
+    new += (1.0 - h) * p
     new[anchored] = p[anchored]
     return new
 
@@ -64,7 +140,30 @@ def shape_error(p, z, r=None):
 
 
 def globally_reachable_nodes(a):
-    """Indices of the nodes that every node reaches along directed edges i -> j with a_ij > 0."""
+    """Indices of the nodes that every node reaches along directed edges i -> j with a_ij > 0.
+
+    O(n + edges): the nodes every node reaches form the graph's one sink strongly connected
+    component (a component no edge leaves), when it has exactly one; with two or more sinks
+    no node is reached from all.
+    """
+    if _sp is None:
+        return _reachable_by_closure(a)
+    g = _csr(a) if is_sparse(a) else _sp.csr_matrix(np.asarray(a, dtype=float))
+    g = _sp.csr_matrix((g.data > 0, g.indices, g.indptr), shape=g.shape)
+    g.eliminate_zeros()
+    count, label = _components(g, directed=True, connection='strong')
+    rows = np.repeat(np.arange(g.shape[0]), np.diff(g.indptr))
+    crossing = label[rows] != label[g.indices]      # edges from one component to another
+    has_exit = np.zeros(count, dtype=bool)
+    has_exit[label[rows[crossing]]] = True
+    sinks = np.flatnonzero(~has_exit)
+    if sinks.size != 1:
+        return []
+    return [int(j) for j in np.flatnonzero(label == sinks[0])]
+
+
+def _reachable_by_closure(a):
+    """globally_reachable_nodes by dense transitive closure, O(n^3 log n): without scipy."""
     adj = np.asarray(a, dtype=float) > 0
     n = adj.shape[0]
     reach = adj | np.eye(n, dtype=bool)
@@ -90,7 +189,15 @@ def _iteration_spectrum(a):
 def contraction(a, h):
     """Per-step contraction of the formation error: the spectral radius of the iteration off
     the consensus (translation) direction. Below 1 means convergence; the error shrinks by
-    this factor each step asymptotically (exactly, for a symmetric graph)."""
+    this factor each step asymptotically (exactly, for a symmetric graph).
+
+    Needs every eigenvalue of an n x n matrix, O(n^3): a sparse A is made dense for it, up to
+    SPECTRUM_MAX_AGENTS agents (ValueError above)."""
+    if is_sparse(a):
+        if a.shape[0] > SPECTRUM_MAX_AGENTS:
+            raise ValueError('contraction: %d agents, more than SPECTRUM_MAX_AGENTS = %d (a dense '
+                             'n x n matrix and its full spectrum)' % (a.shape[0], SPECTRUM_MAX_AGENTS))
+        a = a.toarray()
     kappa = _iteration_spectrum(a)
     if kappa.size == 0:
         return 0.0

@@ -29,7 +29,7 @@ class ConfigError(ValueError):
 @dataclass
 class Config:
     agents: list
-    adjacency: np.ndarray
+    adjacency: np.ndarray             # or scipy.sparse CSR, when given sparse
     formations: dict
     formation: str
     h: float = DEFAULTS['h']
@@ -104,6 +104,10 @@ def agent_names(value):
 
 
 def adjacency(value, n):
+    """The n x n weights: nested lists (a dense float array back) or a scipy.sparse matrix (CSR
+    back, checked in O(n + edges)); the same refusals, with the same messages, for both."""
+    if algorithm.is_sparse(value):
+        return _sparse_adjacency(value, n)
     a = matrix('adjacency', value, rows=n, cols=n)
     neg = np.argwhere(a < 0)
     if neg.size:
@@ -113,10 +117,44 @@ def adjacency(value, n):
     if diag.size:
         i = diag[0]
         raise ConfigError('adjacency', 'diagonal must be 0 (no self-loops), entry [%d][%d] is %g' % (i, i, a[i, i]))
+    _check_reachable(a)
+    return a
+
+
+def _check_reachable(a):
     if not algorithm.globally_reachable_nodes(a):
         raise ConfigError('adjacency', 'the graph has no globally reachable node (a node every agent '
                           'reaches along edges i->j with a_ij > 0), so convergence to the formation '
                           'is not guaranteed')
+
+
+def _sparse_adjacency(value, n):
+    rows, cols = value.shape
+    if rows != n:
+        raise ConfigError('adjacency', 'has %d rows, expected %d (one per agent)' % (rows, n))
+    if cols != n:
+        raise ConfigError('adjacency', 'has %d columns, expected %d' % (cols, n))
+    if value.dtype.kind not in 'iuf':
+        raise ConfigError('adjacency', 'entries must be real numbers, got dtype %s' % value.dtype)
+    a = value.tocsr().astype(float)     # a copy: the caller's matrix is left as it was
+    a.sum_duplicates()                  # canonical: sorted, so data runs in row-major order
+    row = np.repeat(np.arange(n), np.diff(a.indptr))
+
+    def first(mask):                    # (i, j, value) of the first flagged entry, row-major
+        k = np.flatnonzero(mask)
+        return (int(row[k[0]]), int(a.indices[k[0]]), float(a.data[k[0]])) if k.size else None
+
+    bad = first(~np.isfinite(a.data))
+    if bad:
+        raise ConfigError('adjacency', 'entry [%d][%d] is not finite: %r' % bad)
+    bad = first(a.data < 0)
+    if bad:
+        raise ConfigError('adjacency', 'weights must be >= 0, entry [%d][%d] is %g' % bad)
+    bad = first((row == a.indices) & (a.data != 0))
+    if bad:
+        raise ConfigError('adjacency', 'diagonal must be 0 (no self-loops), entry [%d][%d] is %g' % bad)
+    a.eliminate_zeros()                 # a stored 0 is no edge
+    _check_reachable(a)
     return a
 
 
@@ -177,4 +215,4 @@ def from_params(params, dim=None):
         reached_tolerance=number('reached_tolerance', get['reached_tolerance'], 0.0),
         stale_timeout=number('stale_timeout', get['stale_timeout'], 0.0),
         frame_id=frame,
-        anchors=[agents[i] for i in np.flatnonzero(a.sum(axis=1) == 0)])
+        anchors=[agents[i] for i in np.flatnonzero(algorithm.out_degrees(a) == 0)])

@@ -46,8 +46,10 @@ class FormationNode:
         n = cfg.n
         self.positions = np.zeros((n, DIM))
         self.stamps = [None] * n          # ROS time of each agent's latest pose
+        # CSR for a large sparse graph, a dense array otherwise (algorithm.use_sparse's rule):
+        # every step then costs O(edges), and a 10,000-agent ring needs 0.5 MB, not 800 MB.
+        self.a = algorithm.preferred(cfg.adjacency)
         self._select(cfg.formation, cfg.formations[cfg.formation], cfg.theta)
-        self.a = cfg.adjacency
         self.goal_pubs = [rospy.Publisher('%s/goal' % name, PoseStamped, queue_size=1) for name in cfg.agents]
         self.error_pub = rospy.Publisher('~shape_error', Float64, queue_size=1)
         self.subs = [rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, i, queue_size=1)
@@ -64,7 +66,7 @@ class FormationNode:
         self.z = z
         self.theta = theta
         self.r = algorithm.rotation_2d(theta)
-        self.b = algorithm.b_matrix(self.cfg.adjacency, z)
+        self.b = algorithm.b_matrix(self.a, z)
         self.started = None               # ROS time the current formation was asked for
         self.below_since = None
         self.reached = False
@@ -222,6 +224,8 @@ def main():
                   "best h=%.3f gives %.3f), theta=%g, %g Hz"
                   % (cfg.n, cfg.formation, cfg.h, rho, h_best, rho_best, cfg.theta, cfg.rate))
     node = FormationNode(cfg)
+    rospy.loginfo('adjacency: %d edges, %s' % (algorithm.edge_count(node.a), 'sparse (CSR)'
+                                              if algorithm.is_sparse(node.a) else 'dense'))
     rate = rospy.Rate(cfg.rate)
     while not rospy.is_shutdown():
         node.tick()
