@@ -210,3 +210,14 @@ def test_sparse_without_a_globally_reachable_node_is_refused():
 def test_sparse_booleans_are_refused():
     with pytest.raises(config.ConfigError, match='real numbers'):
         config.adjacency(sp.csr_matrix(np.ones((3, 3), bool) ^ np.eye(3, dtype=bool)), 3)
+
+
+def test_unsorted_duplicate_csr_is_read_as_its_matrix():
+    # Row 0 stores column 3, then column 1 twice: A[0][1] = -2 + 0.5, and it comes first row-major.
+    raw = sp.csr_matrix((np.array([-1.0, -2.0, 0.5, 1, 1, 1]), np.array([3, 1, 1, 0, 0, 0]),
+                         np.array([0, 3, 4, 5, 6])), shape=(4, 4))
+    with pytest.raises(config.ConfigError) as dense:
+        config.adjacency(raw.toarray().tolist(), 4)
+    with pytest.raises(config.ConfigError) as sparse:
+        config.adjacency(raw, 4)
+    assert 'entry [0][1] is -1.5' in str(dense.value) and str(sparse.value) == str(dense.value)
