@@ -53,8 +53,10 @@ test: lint unit rostest
 demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)
 
+# Every benchmark in bench/, one after the other (about 12 minutes on 2 cores): bench/results.md
+# (the README's tables) and bench/results.json (the same figures, with date and core count).
 bench: build
-	$(ROSENV); for b in bench/*.py; do echo "== $$b"; $(PY) $$b; done
+	$(ROSENV); $(PY) bench/run_all.py
 
 # Re-record the series bags with the real nodes (rosbag_tests/bags), then redraw their pictures.
 bags: build

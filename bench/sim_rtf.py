@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
 """Benchmark: real-time factor headless_turtlesim reaches at ~real_time_factor 0, by turtle count.
 
-Run as `/usr/bin/python3 bench/sim_rtf.py [--seconds S] [--counts 4,20,100] [--profile DIR]`
+Run as `/usr/bin/python3 bench/sim_rtf.py [--seconds S] [--counts 4,20,100] [--profile DIR] [--json FILE]`
 after sourcing devel/setup.bash. It starts its own roscore on a free port, runs the simulator
 with /use_sim_time true and ~random_spawn {count: N}, idle and then driven (one client
 publishing cmd_vel to every turtle at 50 Hz of wall time; with --subscribed it also subscribes
 to every pose), measures simulated seconds per wall second from /clock, prints a Markdown table
-and stops everything it started, by PID. --profile DIR profiles the simulator's step thread
+and stops everything it started, by PID (--json also writes the figures to FILE). --profile DIR profiles the simulator's step thread
 (cProfile, via HEADLESS_TURTLESIM_PROFILE) and leaves one .prof file per run there.
 """
 import argparse
+import json
 import os
 import signal
 import socket
@@ -37,6 +38,7 @@ def main():
     ap.add_argument('--counts', default='4,20,100')
     ap.add_argument('--subscribed', action='store_true', help='the driver also subscribes to every pose')
     ap.add_argument('--profile', metavar='DIR', help='run the simulator under cProfile, .prof files here')
+    ap.add_argument('--json', metavar='FILE', help='also write the figures there')
     args = ap.parse_args()
     counts = [int(c) for c in args.counts.split(',')]
 
@@ -92,13 +94,18 @@ def main():
                 rospy.rostime._set_rostime(rospy.Time(0))
             rows.append(row)
         load = os.getloadavg()[0]
-        print('| turtles | idle (x real time) | driven (x real time) |')
-        print('|---:|---:|---:|')
-        for n, idle, drv in rows:
-            print('| %d | %.1f | %.1f |' % (n, idle, drv))
+        lines = ['| turtles | idle (x real time) | driven (x real time) |', '|---:|---:|---:|']
+        lines += ['| %d | %.1f | %.1f |' % (n, idle, drv) for n, idle, drv in rows]
+        print('\n'.join(lines))
         print('\n%s, %d CPUs, load average %.2f, %.0f s per run, real_time_factor 0%s.' % (
             socket.gethostname(), os.cpu_count(), load, args.seconds,
             ', driver subscribed to every pose' if args.subscribed else ''))
+        if args.json:
+            with open(args.json, 'w') as f:
+                json.dump({'bench': 'sim_rtf', 'seconds': args.seconds, 'subscribed': args.subscribed,
+                           'load_average': load, 'markdown': '\n'.join(lines),
+                           'rows': [{'turtles': n, 'idle_rtf': idle, 'driven_rtf': drv} for n, idle, drv in rows]},
+                          f, indent=1)
     finally:
         for p in procs:
             stop(p)

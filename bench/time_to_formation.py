@@ -5,11 +5,13 @@ max_linear (first_turn_then_move.control.min_time_to_goal); the formation's time
 below by its slowest turtle.
 
 Run after `make build` and sourcing devel/setup.bash:
-    /usr/bin/python3 bench/time_to_formation.py [--seeds 20] [--launch square.launch] [--rtf 20]
+    /usr/bin/python3 bench/time_to_formation.py [--seeds 20] [--launch square.launch] [--rtf 20] [--json FILE]
 Time counts from the formation node's first update (~started_at: every agent's pose in) to the
 first moment the simulator's poses come under the shape-error tolerance and then stay there 1 s.
+--json also writes the figures to FILE.
 """
 import argparse
+import json
 import statistics
 import sys
 import time
@@ -76,7 +78,8 @@ def main():
     ap.add_argument('--seeds', type=int, default=20)
     ap.add_argument('--launch', default='square.launch')
     ap.add_argument('--rtf', type=float, default=20.0)
-    ap.add_argument('extra', nargs='*', help='more roslaunch args, e.g. lossy:=true (formation.launch)')
+    ap.add_argument('--json', metavar='FILE', help='also write the figures there')
+    ap.add_argument('extra', nargs='*', help='more roslaunch args, e.g. lossy:=true')
     args = ap.parse_args()
     rows = []
     for seed in range(args.seeds):
@@ -94,14 +97,26 @@ def main():
         print('seed %2d: %.1f s simulated, lower bound %.1f s, ratio %.2f' % (seed, t, b, t / b), flush=True)
     ok = [r for r in rows if r]
     ratios = [t / b for t, b in ok]
+    summary = None
+    lines = []
+    if ok:
+        summary = {'time_median': statistics.median(t for t, _ in ok), 'time_worst': max(t for t, _ in ok),
+                   'bound_median': statistics.median(b for _, b in ok), 'bound_worst': max(b for _, b in ok),
+                   'ratio_median': statistics.median(ratios), 'ratio_worst': max(ratios)}
+        lines = ['| %s, %d seeds | median | worst |' % (args.launch, args.seeds), '|---|---|---|',
+                 '| time to formation (s, simulated) | %.1f | %.1f |' % (summary['time_median'], summary['time_worst']),
+                 '| lower bound (s) | %.1f | %.1f |' % (summary['bound_median'], summary['bound_worst']),
+                 '| ratio to the bound | %.2f | %.2f |' % (summary['ratio_median'], summary['ratio_worst']),
+                 '| not reached | %d | |' % (len(rows) - len(ok))]
+        print('\n' + '\n'.join(lines))
+    if args.json:
+        with open(args.json, 'w') as f:
+            json.dump({'bench': 'time_to_formation', 'launch': args.launch, 'rtf': args.rtf, 'extra': args.extra,
+                       'seeds': args.seeds, 'not_reached': len(rows) - len(ok), 'summary': summary,
+                       'runs': [None if r is None else {'seed': i, 'time': r[0], 'bound': r[1]}
+                                for i, r in enumerate(rows)], 'markdown': '\n'.join(lines)}, f, indent=1)
     if not ok:
         return 1
-    print('\n| %s, %d seeds | median | worst |' % (args.launch, args.seeds))
-    print('|---|---|---|')
-    print('| time to formation (s, simulated) | %.1f | %.1f |' % (statistics.median(t for t, _ in ok), max(t for t, _ in ok)))
-    print('| lower bound (s) | %.1f | %.1f |' % (statistics.median(b for _, b in ok), max(b for _, b in ok)))
-    print('| ratio to the bound | %.2f | %.2f |' % (statistics.median(ratios), max(ratios)))
-    print('| not reached | %d | |' % (len(rows) - len(ok)))
     return 0 if len(ok) == len(rows) else 1
 
 

@@ -32,6 +32,12 @@ SPARSE_MAX_DENSITY = 0.1
 SPECTRUM_MAX_AGENTS = 2000
 
 
+# out_degrees of a sparse A: rows of at most this many weights are summed by a sparse product (a
+# few times faster than numpy's reduceat over many short rows; the rounding differs from the
+# dense sum's by an ulp or two at most).
+_SHORT_ROW = 16
+
+
 def is_sparse(a):
     """True for a scipy.sparse matrix or array."""
     return _sp is not None and _sp.issparse(a)
@@ -75,13 +81,15 @@ def rotation_2d(theta):
 def out_degrees(a):
     """The diagonal of D_out: each agent's weighted out-degree (row sum of A)."""
     if is_sparse(a):
-        # Each row's stored weights summed by numpy's pairwise reduction, as a dense row is (a
-        # sparse product sums them one after the other: n times the rounding error).
         a = _csr(a)
-        d = np.zeros(a.shape[0])
-        full = np.diff(a.indptr) > 0
-        if a.nnz:
-            d[full] = np.add.reduceat(a.data, a.indptr[:-1][full])
+        counts = np.diff(a.indptr)
+        if counts.size == 0 or counts.max() <= _SHORT_ROW:
+            return a @ np.ones(a.shape[1])
+        # Long rows: summed one after the other (as the sparse product does) a row of k weights
+        # carries k times the rounding error of numpy's pairwise sum, which a dense row gets.
+        full = counts > 0
+        d = np.zeros(a.shape[0])          # reduceat cannot sum an empty row: leave those at 0
+        d[full] = np.add.reduceat(a.data, a.indptr[:-1][full])
         return d
     return np.asarray(a, dtype=float).sum(axis=1)
 
@@ -124,7 +132,8 @@ def update(p, a, b, h, r=None):
     new = ap + rb
     new *= scale[:, None]
     new += (1.0 - h) * p
-    new[anchored] = p[anchored]
+    if anchored.any():
+        new[anchored] = p[anchored]
     return new
 
 

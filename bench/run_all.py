@@ -1,0 +1,184 @@
+#!/usr/bin/env python3
+"""`make bench`: runs every benchmark in bench/ and writes bench/results.md and bench/results.json.
+
+Run after `make build` and sourcing devel/setup.bash:
+    /usr/bin/python3 bench/run_all.py [--seeds 6] [--out bench]
+Each benchmark runs as its own process, one after the other (they would disturb each other's
+timings side by side), with --json to a temporary file; this script gathers those figures,
+with the date, the machine's core count and load, the versions and the commit, into
+results.json, and the same figures as Markdown tables into results.md (the README's tables).
+Nothing here passes or fails: a benchmark that exits non-zero is recorded as such, and the
+rest still run. Every bench/*.py must be in PLAN, so that none is silently left out.
+"""
+import argparse
+import datetime
+import glob
+import json
+import os
+import platform
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy
+import scipy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def plan(seeds):
+    """(key, script, args): what `make bench` runs, sized to finish in about 12 minutes on 2 cores."""
+    s = str(seeds)
+    return [
+        ('algorithm_step', 'algorithm_step.py', []),
+        ('convergence', 'convergence.py', ['--starts', '100']),
+        ('sim_rtf', 'sim_rtf.py', ['--seconds', '5']),
+        ('sim_rtf_subscribed', 'sim_rtf.py', ['--seconds', '5', '--subscribed']),
+        ('ttf_5x', 'time_to_formation.py', ['--seeds', s, '--rtf', '5']),
+        ('ttf_5x_lossy', 'time_to_formation.py', ['--seeds', s, '--rtf', '5', 'lossy:=true']),
+        ('ttf_20x', 'time_to_formation.py', ['--seeds', s, '--rtf', '20']),
+    ]
+
+
+def run(key, script, args, log):
+    fd, path = tempfile.mkstemp(prefix='bench_%s_' % key, suffix='.json')
+    os.close(fd)
+    cmd = [sys.executable, os.path.join(HERE, script)] + args + ['--json', path]
+    print('== %s (%s)' % (key, ' '.join([script] + args)), flush=True)
+    t0 = time.monotonic()
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=log, text=True)
+    wall = time.monotonic() - t0
+    print(proc.stdout, flush=True)
+    print('   %.0f s, exit %d' % (wall, proc.returncode), flush=True)
+    try:
+        with open(path) as f:
+            figures = json.load(f)
+    except (OSError, ValueError):
+        figures = None
+    finally:
+        os.unlink(path)
+    return {'script': script, 'args': args, 'wall_s': wall, 'exit': proc.returncode, 'figures': figures}
+
+
+def git_commit():
+    try:
+        out = subprocess.run(['git', '-C', HERE, 'describe', '--always', '--dirty'], capture_output=True,
+                             text=True, timeout=10)
+        return out.stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _fig(results, key):
+    r = results.get(key)
+    return r['figures'] if r and r['figures'] else None
+
+
+def _missing(results, keys, what):
+    ran = [k for k in keys if k in results]
+    return '(%s: %s)' % (what, 'failed, see bench/results.log' if ran else 'not run')
+
+
+def simulator_table(results):
+    plain, sub = _fig(results, 'sim_rtf'), _fig(results, 'sim_rtf_subscribed')
+    if not plain:
+        return _missing(results, ['sim_rtf'], 'simulator benchmark')
+    subs = {r['turtles']: r['driven_rtf'] for r in sub['rows']} if sub else {}
+    lines = ['| turtles | idle | driven | driven, every pose subscribed |', '|---:|---:|---:|---:|']
+    for r in plain['rows']:
+        s = subs.get(r['turtles'])
+        lines.append('| %d | %.0f× | %.0f× | %s |' % (r['turtles'], r['idle_rtf'], r['driven_rtf'],
+                                                       '%.1f×' % s if s is not None else 'n/a'))
+    return '\n'.join(lines)
+
+
+def ttf_table(results):
+    cols = [('ttf_5x', 'at 5× real time'), ('ttf_5x_lossy', 'at 5×, `lossy:=true`'), ('ttf_20x', 'at 20× real time')]
+    figs = [(title, _fig(results, key)) for key, title in cols]
+    figs = [(t, f) for t, f in figs if f]
+    if not figs:
+        return _missing(results, [k for k, _ in cols], 'time-to-formation benchmark')
+    seeds = figs[0][1]['seeds']
+    lines = ['| square.launch, %d seeds (0–%d), one after the other | %s |' % (seeds, seeds - 1,
+                                                                         ' | '.join(t for t, _ in figs)),
+             '|---|' + '---|' * len(figs)]
+
+    def cell(f, key, fmt):
+        s = f['summary']
+        return (fmt % (s[key + '_median'], s[key + '_worst'])) if s else 'none reached'
+    lines.append('| time to formation, median (worst), s simulated | %s |'
+                 % ' | '.join(cell(f, 'time', '%.1f (%.1f)') for _, f in figs))
+    lines.append('| lower bound, median (worst), s | %s |' % ' | '.join(cell(f, 'bound', '%.1f (%.1f)') for _, f in figs))
+    lines.append('| ratio to the bound, median (worst) | %s |'
+                 % ' | '.join(cell(f, 'ratio', '**%.2f** (%.2f)') for _, f in figs))
+    lines.append('| not reached | %s |' % ' | '.join('%d of %d' % (f['not_reached'], f['seeds']) for _, f in figs))
+    return '\n'.join(lines)
+
+
+def algorithm_tables(results):
+    f = _fig(results, 'algorithm_step')
+    return f['markdown'] if f else _missing(results, ['algorithm_step'], 'algorithm benchmark')
+
+
+def markdown(meta, results):
+    out = ['# Benchmarks', '',
+           'Written by `make bench` (`bench/run_all.py`) on %s: %s, %d cores, load average %.2f before '
+           'and %.2f after, Python %s, numpy %s, scipy %s, commit %s; %.1f minutes in all. Medians of '
+           'several runs; ratios measured side by side in one run. Not pass/fail tests.'
+           % (meta['date'], meta['host'], meta['cores'], meta['load_before'], meta['load_after'], meta['python'],
+              meta['numpy'], meta['scipy'], meta['commit'], meta['total_s'] / 60), '',
+           '## One step of equation (1), and b (`bench/algorithm_step.py`)', '',
+           'The report\'s loop is its section 4.2 code (per-agent `np.dot` and `np.append`, `np.kron` for '
+           'b), copied into the benchmark; dense and sparse are `formation_stabilization.algorithm` with '
+           'a numpy array and with a CSR adjacency. Complete graph: a_ij = 1/(n−1); ring: each agent '
+           'senses its 4 nearest, a_ij = 1/4.', '', algorithm_tables(results), '',
+           '## Simulator speed (`bench/sim_rtf.py`, `~real_time_factor` 0, times real time)', '',
+           simulator_table(results), '',
+           '## Time to formation (`bench/time_to_formation.py`, square.launch)', '', ttf_table(results), '',
+           '## Iterations of (1) to a shape error below 1e-6 (`bench/convergence.py`, 100 random starts)', '',
+           (_fig(results, 'convergence') or {}).get('markdown') or _missing(results, ['convergence'], 'convergence'), '',
+           '## Runs', '', '| benchmark | arguments | wall time (s) | exit |', '|---|---|---:|---:|']
+    for key, r in results.items():
+        out.append('| %s | `%s` | %.0f | %d |' % (key, ' '.join([r['script']] + r['args']), r['wall_s'], r['exit']))
+    return '\n'.join(out) + '\n'
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--seeds', type=int, default=6, help='seeds per time-to-formation configuration')
+    ap.add_argument('--out', default=HERE, help='where results.md, results.json and results.log go')
+    ap.add_argument('--only', help='comma-separated keys of PLAN to run (for trying one)')
+    args = ap.parse_args()
+    steps = plan(args.seeds)
+    planned = {s for _, s, _ in steps} | {os.path.basename(__file__)}
+    missing = sorted(set(os.path.basename(p) for p in glob.glob(os.path.join(HERE, '*.py'))) - planned)
+    if missing:
+        sys.exit('bench/run_all.py: %s not in PLAN: add them' % ', '.join(missing))
+    if args.only:
+        keep = set(args.only.split(','))
+        steps = [s for s in steps if s[0] in keep]
+    os.makedirs(args.out, exist_ok=True)
+    meta = {'date': datetime.datetime.now().astimezone().isoformat(timespec='seconds'),
+            'host': socket.gethostname(), 'cores': os.cpu_count(), 'load_before': os.getloadavg()[0],
+            'platform': platform.platform(), 'python': platform.python_version(), 'numpy': numpy.__version__,
+            'scipy': scipy.__version__, 'commit': git_commit()}
+    t0 = time.monotonic()
+    results = {}
+    with open(os.path.join(args.out, 'results.log'), 'w') as log:
+        for key, script, sargs in steps:
+            results[key] = run(key, script, sargs, log)
+    meta['total_s'] = time.monotonic() - t0
+    meta['load_after'] = os.getloadavg()[0]
+    with open(os.path.join(args.out, 'results.json'), 'w') as f:
+        json.dump({'meta': meta, 'results': results}, f, indent=1)
+    with open(os.path.join(args.out, 'results.md'), 'w') as f:
+        f.write(markdown(meta, results))
+    print('wrote %s and %s in %.1f minutes' % (os.path.join(args.out, 'results.md'),
+                                              os.path.join(args.out, 'results.json'), meta['total_s'] / 60))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
