@@ -83,6 +83,17 @@ def updateGoalPoses(ps, b, theta=0., h=.25):
 # --- end of the report's code -----------------------------------------------------------------
 
 
+def report_loop_preallocated(ps, b, theta=0., h=.25):
+    """updateGoalPoses with np.append replaced by a store into a preallocated array: the
+    difference is what np.append's copying costs (profile, not the report's code)."""
+    out = np.empty([n, dim])
+    rb = np.dot(b, R(theta))
+    for i in range(n):
+        summ = np.dot(a[i], ps)
+        out[i] = (1.0-h)*ps[i] + (h/d[i][i])*(summ + rb[i])
+    return out
+
+
 THETA, H = 0.7, 0.25
 KRON_MAX = 1000      # findB's kron is (n dim)^2 doubles: 32 MB at 1,000 agents, 3.2 GB at 10,000
 
@@ -127,6 +138,7 @@ def one_case(graph, k, adjacency, repeats, rng):
     b = alg.b_matrix(adjacency, z)
     want = alg.update(p, adjacency, b, H, r)
     steps = {'report': lambda: updateGoalPoses(p, b, THETA, H),
+             'report, preallocated': lambda: report_loop_preallocated(p, b, THETA, H),
              'dense': lambda: alg.update(p, dense, b, H, r),
              'sparse': lambda: alg.update(p, adjacency, b, H, r)}
     bs = {'report': lambda: findB(z), 'dense': lambda: alg.b_matrix(dense, z),
@@ -150,6 +162,50 @@ def one_case(graph, k, adjacency, repeats, rng):
     return row
 
 
+CROSS_N = (50, 100, 200, 500, 1000)
+CROSS_DENSITY = (0.01, 0.05, 0.1, 0.2, 0.5)
+
+
+def crossover(repeats, rng):
+    """dense / sparse time per step on random graphs (each agent senses a random density (n-1)
+    others): where the node's rule (algorithm.use_sparse) should switch."""
+    table = []
+    for k in CROSS_N:
+        for density in CROSS_DENSITY:
+            m = max(1, int(round(density * (k - 1))))
+            rows = np.repeat(np.arange(k), m)
+            cols = np.concatenate([(i + 1 + rng.choice(k - 1, m, replace=False)) % k for i in range(k)])
+            s = sp.csr_matrix((np.full(rows.size, 1.0 / m), (rows, cols)), shape=(k, k))
+            dense = s.toarray()
+            p, b = rng.uniform(0, 11, (k, 2)), rng.normal(size=(k, 2))
+            r = alg.rotation_2d(THETA)
+            t = timed({'dense': lambda: alg.update(p, dense, b, H, r),
+                       'sparse': lambda: alg.update(p, s, b, H, r)}, repeats)
+            table.append({'n': k, 'density': density, 'edges': int(s.nnz), 'dense_s': t['dense'],
+                          'sparse_s': t['sparse'], 'dense_over_sparse': t['dense'] / t['sparse'],
+                          'rule_picks': 'sparse' if alg.use_sparse(k, s.nnz) else 'dense'})
+    return table
+
+
+def crossover_markdown(table):
+    out = ['| n \\ edges / n² | %s |' % ' | '.join('%g' % d for d in CROSS_DENSITY),
+           '|---:|' + '---:|' * len(CROSS_DENSITY)]
+    for k in CROSS_N:
+        cells = [c for c in table if c['n'] == k]
+        out.append('| %d | %s |' % (k, ' | '.join('%s%.2f×%s' % (('**', c['dense_over_sparse'], '**')
+                                                               if c['rule_picks'] == 'sparse' else
+                                                               ('', c['dense_over_sparse'], ''))
+                                                  for c in cells)))
+    out.append('\nDense time ÷ sparse time per step on random graphs (above 1: sparse is faster); in '
+               'bold where `algorithm.use_sparse` picks sparse (n ≥ %d and edges ≤ %g n²).'
+               % (alg.SPARSE_MIN_AGENTS, alg.SPARSE_MAX_DENSITY))
+    return '\n'.join(out)
+
+
+def ratio(x):
+    return '%.0f×' % x if x >= 10 else '%.2f×' % x
+
+
 def us(s):
     return '%.0f' % (s * 1e6) if s >= 1e-4 else '%.1f' % (s * 1e6)
 
@@ -160,17 +216,18 @@ def markdown(rows):
            '|---|---:|---:|---:|---:|---:|---:|---:|---|']
     for r in rows:
         s = r['step_s']
-        out.append('| %s | %d | %d | %s | %s | %s | %.0f× | %.2f× | %s |' % (
+        out.append('| %s | %d | %d | %s | %s | %s | %s | %s | %s |' % (
             r['graph'], r['n'], r['edges'], us(s['report']), us(s['dense']), us(s['sparse']),
-            r['report_over_sparse'], r['dense_over_sparse'], r['node_picks']))
+            ratio(r['report_over_sparse']), ratio(r['dense_over_sparse']), r['node_picks']))
     out += ['', '| graph | n | b: report (np.kron) | b: dense | b: sparse | sparse step: A P | '
-            'out-degrees | shape_error |', '|---|---:|---:|---:|---:|---:|---:|---:|']
+            'out-degrees | shape_error | report loop without np.append |',
+            '|---|---:|---:|---:|---:|---:|---:|---:|---:|']
     for r in rows:
         b, q = r['b_s'], r['sparse_parts_s']
-        out.append('| %s | %d | %s | %s | %s | %s | %s | %s |' % (
+        out.append('| %s | %d | %s | %s | %s | %s | %s | %s | %s |' % (
             r['graph'], r['n'], us(b['report']) if 'report' in b else 'not run (%s)' % r['b_report_skipped'],
             us(b['dense']), us(b['sparse']), us(q['A P (CSR product)']), us(q['out-degrees']),
-            us(q['shape_error'])))
+            us(q['shape_error']), us(r['step_s']['report, preallocated'])))
     out.append('\nTimes in µs per call (median of repeats). Largest difference between any two '
                'implementations\' results: %.1e.' % max(r['max_difference'] for r in rows))
     return '\n'.join(out)
@@ -193,7 +250,10 @@ def main():
         s = rows[-1]['step_s']
         print('%s, n=%d: report %s us, dense %s us, sparse %s us' % (graph, k, us(s['report']), us(s['dense']),
                                                                    us(s['sparse'])), file=sys.stderr, flush=True)
+    cross = [] if args.quick else crossover(max(3, repeats // 2), rng)
     print(markdown(rows))
+    if cross:
+        print('\n' + crossover_markdown(cross))
     big = [r for r in rows if r['graph'].startswith('ring') and r['n'] in (1000, 10000)]
     aims = {}
     for r in big:
@@ -207,7 +267,8 @@ def main():
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'bench': 'algorithm_step', 'repeats': repeats, 'rows': rows, 'aims_met': aims,
-                       'load_average': os.getloadavg()[0], 'markdown': markdown(rows)}, f, indent=1)
+                       'crossover': cross, 'load_average': os.getloadavg()[0], 'markdown': markdown(rows),
+                       'crossover_markdown': crossover_markdown(cross) if cross else ''}, f, indent=1)
     return 0
 
 
