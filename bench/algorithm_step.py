@@ -151,7 +151,8 @@ def one_case(graph, k, adjacency, repeats, rng):
     bt = timed(bs, max(3, repeats // 2))
     parts = timed({'A P (CSR product)': lambda: adjacency @ p,
                    'out-degrees': lambda: alg.out_degrees(adjacency),
-                   'shape_error': lambda: alg.shape_error(p, z, r)}, repeats)
+                   'shape_error': lambda: alg.shape_error(p, z, r),
+                   'reachability': lambda: alg.globally_reachable_nodes(adjacency)}, max(3, repeats // 2))
     row = {'graph': graph, 'n': k, 'edges': int(adjacency.nnz), 'max_difference': diff,
            'step_s': step, 'b_s': bt, 'sparse_parts_s': parts,
            'report_over_sparse': step['report'] / step['sparse'],
@@ -220,14 +221,14 @@ def markdown(rows):
             r['graph'], r['n'], r['edges'], us(s['report']), us(s['dense']), us(s['sparse']),
             ratio(r['report_over_sparse']), ratio(r['dense_over_sparse']), r['node_picks']))
     out += ['', '| graph | n | b: report (np.kron) | b: dense | b: sparse | sparse step: A P | '
-            'out-degrees | shape_error | report loop without np.append |',
-            '|---|---:|---:|---:|---:|---:|---:|---:|---:|']
+            'out-degrees | shape_error | report loop without np.append | reachability check (sparse) |',
+            '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
     for r in rows:
         b, q = r['b_s'], r['sparse_parts_s']
-        out.append('| %s | %d | %s | %s | %s | %s | %s | %s | %s |' % (
+        out.append('| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s |' % (
             r['graph'], r['n'], us(b['report']) if 'report' in b else 'not run (%s)' % r['b_report_skipped'],
             us(b['dense']), us(b['sparse']), us(q['A P (CSR product)']), us(q['out-degrees']),
-            us(q['shape_error']), us(r['step_s']['report, preallocated'])))
+            us(q['shape_error']), us(r['step_s']['report, preallocated']), us(q['reachability'])))
     out.append('\nTimes in µs per call (median of repeats). Largest difference between any two '
                'implementations\' results: %.1e.' % max(r['max_difference'] for r in rows))
     return '\n'.join(out)

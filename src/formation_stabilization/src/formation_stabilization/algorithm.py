@@ -22,9 +22,10 @@ except ImportError:  # dense only: a sparse A cannot exist without scipy anyway
     _sp = None
 
 # use_sparse: from this many agents, and at most this fraction of the n^2 entries non-zero.
-# Measured with bench/algorithm_step.py (see the README): a sparse step is slower than a dense one
-# below about 100 agents (scipy's per-call overhead, ~20 us, against a tiny BLAS product), and at
-# any n once more than about a quarter of the entries are edges (CSR reads an index per weight).
+# From bench/algorithm_step.py's crossover table (bench/results.md): below 100 agents a dense step
+# is faster (scipy's fixed cost per call against a small BLAS product); at 100-200 agents the two
+# are within a factor 1.5 either way (a fraction of a millisecond); from 200 agents on sparse wins
+# at densities up to 0.1, by 2x to 60x; on the complete graph dense is 2x to 3x faster.
 SPARSE_MIN_AGENTS = 100
 SPARSE_MAX_DENSITY = 0.1
 # contraction() of a sparse A makes it dense and takes its whole spectrum, O(n^3): refused above
