@@ -176,7 +176,8 @@ def from_params(params, dim=None):
     """Validates the node's private parameters (a dict without the leading '~').
 
     ``dim`` fixes the dimension of every formation (the ROS node works in the plane, dim=2);
-    with None every formation must merely have the same dimension.
+    with None every formation must merely have the same dimension. ``adjacency`` may be n x n
+    lists (as ROS parameters are) or a scipy.sparse matrix: the Config then holds it as CSR.
     """
     for key in REQUIRED:
         if key not in params:
