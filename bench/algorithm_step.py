@@ -7,8 +7,8 @@ Run after sourcing devel/setup.bash:
 Graphs: the complete graph (the report's, generalised: a_ij = 1/(n-1)) up to 1,000 agents, and a
 ring on which each agent senses its 4 nearest (2 each side, a_ij = 1/4) from 100 agents. Every
 implementation is timed in the same loop, one after the other, repeat after repeat, so their
-ratios are side by side; each figure is the median over the repeats of the time per call (calls
-are batched to about 20 ms per sample). Before timing, every implementation's result is checked
+ratios are side by side; each figure is the median over the repeats (3 at 10,000 agents) of the
+time per call (calls are batched to about 20 ms per sample). Before timing, every implementation's result is checked
 against the sparse one (the largest difference is printed). --quick: fewer sizes and repeats.
 """
 import argparse
@@ -147,6 +147,8 @@ def one_case(graph, k, adjacency, repeats, rng):
         del bs['report']
     diff = max(float(np.abs(f() - want).max()) for f in steps.values())
     diff = max([diff] + [float(np.abs(f() - b).max()) for f in bs.values()])
+    if k >= 10000:          # the report's loop takes about a second a call there
+        repeats = min(repeats, 3)
     step = timed(steps, repeats)
     bt = timed(bs, max(3, repeats // 2))
     parts = timed({'A P (CSR product)': lambda: adjacency @ p,

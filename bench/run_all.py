@@ -2,13 +2,15 @@
 """`make bench`: runs every benchmark in bench/ and writes bench/results.md and bench/results.json.
 
 Run after `make build` and sourcing devel/setup.bash:
-    /usr/bin/python3 bench/run_all.py [--seeds 6] [--out bench]
+    /usr/bin/python3 bench/run_all.py [--seeds 6] [--budget 14] [--out bench]
 Each benchmark runs as its own process, one after the other (they would disturb each other's
 timings side by side), with --json to a temporary file; this script gathers those figures,
 with the date, the machine's core count and load, the versions and the commit, into
 results.json, and the same figures as Markdown tables into results.md (the README's tables).
 Nothing here passes or fails: a benchmark that exits non-zero is recorded as such, and the
-rest still run. Every bench/*.py must be in PLAN, so that none is silently left out.
+rest still run. The time-to-formation runs stop starting new seeds when the budget (14 minutes)
+would be exceeded, and the tables say how many seeds ran. Every bench/*.py must be in PLAN, so
+that none is silently left out.
 """
 import argparse
 import datetime
@@ -29,7 +31,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def plan(seeds):
-    """(key, script, args): what `make bench` runs, sized to finish in about 12 minutes on 2 cores."""
+    """(key, script, args): what `make bench` runs, in this order; about 9 minutes on 2 cores
+    when the machine is otherwise idle (the time-to-formation runs are held to the budget)."""
     s = str(seeds)
     return [
         ('algorithm_step', 'algorithm_step.py', []),
@@ -86,11 +89,12 @@ def simulator_table(results):
     if not plain:
         return _missing(results, ['sim_rtf'], 'simulator benchmark')
     subs = {r['turtles']: r['driven_rtf'] for r in sub['rows']} if sub else {}
+    def x(v):
+        return 'n/a' if v is None else ('%.0f×' % v if v >= 10 else '%.1f×' % v)
     lines = ['| turtles | idle | driven | driven, every pose subscribed |', '|---:|---:|---:|---:|']
     for r in plain['rows']:
-        s = subs.get(r['turtles'])
-        lines.append('| %d | %.0f× | %.0f× | %s |' % (r['turtles'], r['idle_rtf'], r['driven_rtf'],
-                                                       '%.1f×' % s if s is not None else 'n/a'))
+        lines.append('| %d | %s | %s | %s |' % (r['turtles'], x(r['idle_rtf']), x(r['driven_rtf']),
+                                                x(subs.get(r['turtles']))))
     return '\n'.join(lines)
 
 
@@ -100,9 +104,7 @@ def ttf_table(results):
     figs = [(t, f) for t, f in figs if f]
     if not figs:
         return _missing(results, [k for k, _ in cols], 'time-to-formation benchmark')
-    seeds = figs[0][1]['seeds']
-    lines = ['| square.launch, %d seeds (0–%d), one after the other | %s |' % (seeds, seeds - 1,
-                                                                         ' | '.join(t for t, _ in figs)),
+    lines = ['| square.launch, seeds 0, 1, 2, … one after the other | %s |' % ' | '.join(t for t, _ in figs),
              '|---|' + '---|' * len(figs)]
 
     def cell(f, key, fmt):
@@ -150,6 +152,8 @@ def main():
     ap.add_argument('--seeds', type=int, default=6, help='seeds per time-to-formation configuration')
     ap.add_argument('--out', default=HERE, help='where results.md, results.json and results.log go')
     ap.add_argument('--only', help='comma-separated keys of PLAN to run (for trying one)')
+    ap.add_argument('--budget', type=float, default=14.0,
+                    help='minutes for the whole run: time-to-formation stops starting seeds to keep it')
     args = ap.parse_args()
     steps = plan(args.seeds)
     planned = {s for _, s, _ in steps} | {os.path.basename(__file__)}
@@ -167,7 +171,13 @@ def main():
     t0 = time.monotonic()
     results = {}
     with open(os.path.join(args.out, 'results.log'), 'w') as log:
-        for key, script, sargs in steps:
+        for k, (key, script, sargs) in enumerate(steps):
+            if script == 'time_to_formation.py':
+                # The closed-loop runs take what is left of the budget, shared out evenly, less a
+                # minute for the seed in flight when a share runs out (about 45 s on a loaded machine).
+                left = sum(1 for s in steps[k:] if s[1] == script)
+                share = (args.budget * 60 - (time.monotonic() - t0) - 60 * left) / left
+                sargs = sargs + ['--max-wall', '%.0f' % max(share, 0)]
             results[key] = run(key, script, sargs, log)
     meta['total_s'] = time.monotonic() - t0
     meta['load_after'] = os.getloadavg()[0]

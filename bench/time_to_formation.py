@@ -5,7 +5,8 @@ max_linear (first_turn_then_move.control.min_time_to_goal); the formation's time
 below by its slowest turtle.
 
 Run after `make build` and sourcing devel/setup.bash:
-    /usr/bin/python3 bench/time_to_formation.py [--seeds 20] [--launch square.launch] [--rtf 20] [--json FILE]
+    /usr/bin/python3 bench/time_to_formation.py [--seeds 20] [--launch square.launch] [--rtf 20]
+        [--json FILE] [--max-wall S] [roslaunch args...]
 Time counts from the formation node's first update (~started_at: every agent's pose in) to the
 first moment the simulator's poses come under the shape-error tolerance and then stay there 1 s.
 --json also writes the figures to FILE.
@@ -79,10 +80,16 @@ def main():
     ap.add_argument('--launch', default='square.launch')
     ap.add_argument('--rtf', type=float, default=20.0)
     ap.add_argument('--json', metavar='FILE', help='also write the figures there')
+    ap.add_argument('--max-wall', type=float, metavar='S',
+                    help='start no new seed after S wall seconds (the figures say how many ran)')
     ap.add_argument('extra', nargs='*', help='more roslaunch args, e.g. lossy:=true')
     args = ap.parse_args()
     rows = []
+    t0 = time.monotonic()
     for seed in range(args.seeds):
+        if args.max_wall is not None and rows and time.monotonic() - t0 > args.max_wall:
+            print('--max-wall %.0f s reached: %d of %d seeds run' % (args.max_wall, len(rows), args.seeds))
+            break
         # one process per run: rospy cannot re-init a node in the same process
         import subprocess
         out = subprocess.run([sys.executable, __file__, '--one', str(seed), args.launch, str(args.rtf)] + args.extra,
@@ -103,7 +110,7 @@ def main():
         summary = {'time_median': statistics.median(t for t, _ in ok), 'time_worst': max(t for t, _ in ok),
                    'bound_median': statistics.median(b for _, b in ok), 'bound_worst': max(b for _, b in ok),
                    'ratio_median': statistics.median(ratios), 'ratio_worst': max(ratios)}
-        lines = ['| %s, %d seeds | median | worst |' % (args.launch, args.seeds), '|---|---|---|',
+        lines = ['| %s, %d seeds | median | worst |' % (args.launch, len(rows)), '|---|---|---|',
                  '| time to formation (s, simulated) | %.1f | %.1f |' % (summary['time_median'], summary['time_worst']),
                  '| lower bound (s) | %.1f | %.1f |' % (summary['bound_median'], summary['bound_worst']),
                  '| ratio to the bound | %.2f | %.2f |' % (summary['ratio_median'], summary['ratio_worst']),
@@ -112,7 +119,8 @@ def main():
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'bench': 'time_to_formation', 'launch': args.launch, 'rtf': args.rtf, 'extra': args.extra,
-                       'seeds': args.seeds, 'not_reached': len(rows) - len(ok), 'summary': summary,
+                       'seeds': len(rows), 'seeds_asked': args.seeds, 'not_reached': len(rows) - len(ok),
+                       'summary': summary, 'wall_s': time.monotonic() - t0,
                        'runs': [None if r is None else {'seed': i, 'time': r[0], 'bound': r[1]}
                                 for i, r in enumerate(rows)], 'markdown': '\n'.join(lines)}, f, indent=1)
     if not ok:
