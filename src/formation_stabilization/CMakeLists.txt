@@ -34,6 +34,6 @@ if(CATKIN_ENABLE_TESTING)
   foreach(seed 1 2 3)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
-  # a large sparse graph (120 agents on a ring): the node holds it as CSR
+  # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
 endif()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest: with a large sparse graph (test/ring120.yaml, held as CSR by the node) the formation
+"""rostest: with a large sparse graph (test/ring200.yaml, held as CSR by the node) the formation
 node's goals are equation (1) computed densely from the same configuration."""
 import math
 import os
@@ -14,7 +14,7 @@ from geometry_msgs.msg import PoseStamped
 
 from formation_stabilization import algorithm
 
-CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'ring120.yaml')
+CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'ring200.yaml')
 
 
 class SparseNodeTest(unittest.TestCase):
@@ -59,7 +59,7 @@ class SparseNodeTest(unittest.TestCase):
         d = a.sum(axis=1)
         b = d[:, None] * self.z - a @ self.z
         expect = (1 - self.h) * self.p + (self.h / d)[:, None] * (a @ self.p + b)
-        deadline = time.monotonic() + 60.0
+        deadline = time.monotonic() + 150.0
         worst = float('inf')
         while time.monotonic() < deadline:
             if len(self.goals) == len(self.agents):
