@@ -53,8 +53,9 @@ test: lint unit rostest
 demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)
 
-# Every benchmark in bench/, one after the other (about 12 minutes on 2 cores): bench/results.md
-# (the README's tables) and bench/results.json (the same figures, with date and core count).
+# Every benchmark in bench/, one after the other, within 14 minutes (bench/run_all.py --budget):
+# bench/results.md (the README's tables) and bench/results.json (the same figures, with the date
+# and core count).
 bench: build
 	$(ROSENV); $(PY) bench/run_all.py
 

@@ -121,7 +121,9 @@ def ttf_table(results):
 
 def algorithm_tables(results):
     f = _fig(results, 'algorithm_step')
-    return f['markdown'] if f else _missing(results, ['algorithm_step'], 'algorithm benchmark')
+    if not f:
+        return _missing(results, ['algorithm_step'], 'algorithm benchmark')
+    return f['markdown'] + ('\n\n' + f['crossover_markdown'] if f.get('crossover_markdown') else '')
 
 
 def markdown(meta, results):

@@ -24,9 +24,9 @@ except ImportError:  # dense only: a sparse A cannot exist without scipy anyway
 # use_sparse: from this many agents, and at most this fraction of the n^2 entries non-zero.
 # From bench/algorithm_step.py's crossover table (bench/results.md), on 2 cores: below 200 agents
 # a dense step is as fast or faster (scipy's fixed cost per call against a small BLAS product;
-# either way a fraction of a millisecond); around 200 they are even; from 500 agents sparse wins
-# at densities up to 0.1 by 2x to 18x, and A takes O(edges) memory instead of 8 n^2 bytes; on
-# the complete graph dense is about 2x faster.
+# either way a fraction of a millisecond); around 200 they are even or sparse is a little faster;
+# from 500 agents sparse wins by several times at densities up to 0.1, and A takes O(edges)
+# memory instead of 8 n^2 bytes; at density 0.5 and on the complete graph dense is faster.
 SPARSE_MIN_AGENTS = 200
 SPARSE_MAX_DENSITY = 0.1
 # contraction() of a sparse A makes it dense and takes its whole spectrum, O(n^3): refused above
