@@ -58,8 +58,11 @@ test-fresh:
 demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)
 
+# Every benchmark in bench/, one after the other, within 14 minutes (bench/run_all.py --budget):
+# bench/results.md (the README's tables) and bench/results.json (the same figures, with the date
+# and core count).
 bench: build
-	$(ROSENV); for b in bench/*.py; do echo "== $$b"; $(PY) $$b; done
+	$(ROSENV); $(PY) bench/run_all.py
 
 # Re-record the series bags with the real nodes (rosbag_tests/bags), then redraw their pictures.
 bags: build

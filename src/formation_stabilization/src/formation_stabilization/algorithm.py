@@ -8,10 +8,72 @@ agent i senses agent j). With D_out = diag(row sums of A) and L = D_out - A:
 
 The iteration converges from any start to Z* rotated by R and translated, for 0 < h < 1, exactly
 when the graph has a globally reachable node (Cortés, Automatica 45(12):2754-2762, 2009).
+
+A may be a dense array (or nested lists) or a ``scipy.sparse`` matrix or array: ``update``,
+``b_matrix``, ``laplacian``, ``out_degrees`` and ``globally_reachable_nodes`` then cost O(n + edges)
+and give the dense results (to rounding). ``use_sparse`` is the rule the node follows to choose.
 """
 from typing import NamedTuple
 
 import numpy as np
+
+try:
+    import scipy.sparse as _sp
+    from scipy.sparse.csgraph import connected_components as _components
+except ImportError:  # dense only: a sparse A cannot exist without scipy anyway
+    _sp = None
+
+# use_sparse: from this many agents, and at most this fraction of the n^2 entries non-zero.
+# From bench/algorithm_step.py's crossover table (bench/results.md), on 2 cores: below 200 agents
+# a dense step is as fast or faster (scipy's fixed cost per call against a small BLAS product;
+# either way a fraction of a millisecond); around 200 they are even or sparse is a little faster;
+# from 500 agents sparse wins by several times at densities up to 0.1, and A takes O(edges)
+# memory instead of 8 n^2 bytes; at density 0.5 and on the complete graph dense is faster.
+SPARSE_MIN_AGENTS = 200
+SPARSE_MAX_DENSITY = 0.1
+# contraction() of a sparse A makes it dense and takes its whole spectrum, O(n^3): refused above
+# this many agents (a dense A is taken as it comes).
+SPECTRUM_MAX_AGENTS = 2000
+
+
+# out_degrees of a sparse A: rows of at most this many weights are summed by a sparse product (a
+# few times faster than numpy's reduceat over many short rows; the rounding differs from the
+# dense sum's by an ulp or two at most).
+_SHORT_ROW = 16
+
+
+def is_sparse(a):
+    """True for a scipy.sparse matrix or array."""
+    return _sp is not None and _sp.issparse(a)
+
+
+def _csr(a):
+    """A as CSR float64, without copying when it already is one."""
+    if a.format != 'csr' or a.dtype != np.float64:
+        a = a.tocsr().astype(np.float64)
+    return a
+
+
+def edge_count(a):
+    """Number of edges: the non-zero weights."""
+    if is_sparse(a):
+        a = _csr(a)
+        return int(np.count_nonzero(a.data))
+    return int(np.count_nonzero(np.asarray(a, dtype=float)))
+
+
+def use_sparse(n, edges):
+    """The node's rule: a sparse adjacency when the graph is large (n >= SPARSE_MIN_AGENTS) and
+    sparse (edges <= SPARSE_MAX_DENSITY * n^2); dense otherwise."""
+    return _sp is not None and n >= SPARSE_MIN_AGENTS and edges <= SPARSE_MAX_DENSITY * n * n
+
+
+def preferred(a):
+    """A in the representation ``use_sparse`` picks for it (CSR or a dense float array)."""
+    n = a.shape[0] if is_sparse(a) else np.asarray(a).shape[0]
+    if use_sparse(n, edge_count(a)):
+        return _csr(a) if is_sparse(a) else _sp.csr_matrix(np.asarray(a, dtype=float))
+    return a.toarray().astype(float) if is_sparse(a) else np.asarray(a, dtype=float)
 
 
 def rotation_2d(theta):
@@ -22,18 +84,36 @@ def rotation_2d(theta):
 
 def out_degrees(a):
     """The diagonal of D_out: each agent's weighted out-degree (row sum of A)."""
+    if is_sparse(a):
+        a = _csr(a)
+        counts = np.diff(a.indptr)
+        if counts.size == 0 or counts.max() <= _SHORT_ROW:
+            return a @ np.ones(a.shape[1])
+        # Long rows: summed one after the other (as the sparse product does) a row of k weights
+        # carries k times the rounding error of numpy's pairwise sum, which a dense row gets.
+        full = counts > 0
+        d = np.zeros(a.shape[0])          # reduceat cannot sum an empty row: leave those at 0
+        d[full] = np.add.reduceat(a.data, a.indptr[:-1][full])
+        return d
     return np.asarray(a, dtype=float).sum(axis=1)
 
 
 def laplacian(a):
-    """L = D_out - A."""
+    """L = D_out - A (CSR when A is sparse)."""
+    if is_sparse(a):
+        a = _csr(a)
+        return (_sp.diags(out_degrees(a), format='csr') - a).tocsr()
     a = np.asarray(a, dtype=float)
     return np.diag(a.sum(axis=1)) - a
 
 
 def b_matrix(a, z):
-    """Equation (2): b = (L (x) I_d) Z*, computed directly as L Z* with agents as rows."""
-    return laplacian(a) @ np.asarray(z, dtype=float)
+    """Equation (2): b = (L (x) I_d) Z*, computed directly as L Z* = D_out Z* - A Z* with agents
+    as rows (the diagonal kept out of the sum, so a dense and a sparse A round alike)."""
+    z = np.asarray(z, dtype=float)
+    if not is_sparse(a):
+        a = np.asarray(a, dtype=float)
+    return out_degrees(a)[:, None] * z - a @ z
 
 
 def update(p, a, b, h, r=None):
@@ -43,14 +123,21 @@ def update(p, a, b, h, r=None):
     neighbours (d_i = 0) holds its position: it anchors the formation.
     """
     p = np.asarray(p, dtype=float)
-    a = np.asarray(a, dtype=float)
+    if is_sparse(a):
+        a = _csr(a)
+        ap, d = a @ p, out_degrees(a)
+    else:
+        a = np.asarray(a, dtype=float)
+        ap, d = a @ p, a.sum(axis=1)
     b = np.asarray(b, dtype=float)
     rb = b if r is None else b @ np.asarray(r, dtype=float).T
-    d = a.sum(axis=1)
     anchored = d == 0
     scale = np.divide(h, d, out=np.zeros_like(d), where=~anchored)
-    new = (1.0 - h) * p + scale[:, None] * (a @ p + rb)
-    new[anchored] = p[anchored]
+    new = ap + rb
+    new *= scale[:, None]
+    new += (1.0 - h) * p
+    if anchored.any():
+        new[anchored] = p[anchored]
     return new
 
 
@@ -66,7 +153,30 @@ def shape_error(p, z, r=None):
 
 
 def globally_reachable_nodes(a):
-    """Indices of the nodes that every node reaches along directed edges i -> j with a_ij > 0."""
+    """Indices of the nodes that every node reaches along directed edges i -> j with a_ij > 0.
+
+    O(n + edges): the nodes every node reaches form the graph's one sink strongly connected
+    component (a component no edge leaves), when it has exactly one; with two or more sinks
+    no node is reached from all.
+    """
+    if _sp is None:
+        return _reachable_by_closure(a)
+    g = _csr(a) if is_sparse(a) else _sp.csr_matrix(np.asarray(a, dtype=float))
+    g = _sp.csr_matrix((g.data > 0, g.indices, g.indptr), shape=g.shape)
+    g.eliminate_zeros()
+    count, label = _components(g, directed=True, connection='strong')
+    rows = np.repeat(np.arange(g.shape[0]), np.diff(g.indptr))
+    crossing = label[rows] != label[g.indices]      # edges from one component to another
+    has_exit = np.zeros(count, dtype=bool)
+    has_exit[label[rows[crossing]]] = True
+    sinks = np.flatnonzero(~has_exit)
+    if sinks.size != 1:
+        return []
+    return [int(j) for j in np.flatnonzero(label == sinks[0])]
+
+
+def _reachable_by_closure(a):
+    """globally_reachable_nodes by dense transitive closure, O(n^3 log n): without scipy."""
     adj = np.asarray(a, dtype=float) > 0
     n = adj.shape[0]
     reach = adj | np.eye(n, dtype=bool)
@@ -92,7 +202,15 @@ def _iteration_spectrum(a):
 def contraction(a, h):
     """Per-step contraction of the formation error: the spectral radius of the iteration off
     the consensus (translation) direction. Below 1 means convergence; the error shrinks by
-    this factor each step asymptotically (exactly, for a symmetric graph)."""
+    this factor each step asymptotically (exactly, for a symmetric graph).
+
+    Needs every eigenvalue of an n x n matrix, O(n^3): a sparse A is made dense for it, up to
+    SPECTRUM_MAX_AGENTS agents (ValueError above)."""
+    if is_sparse(a):
+        if a.shape[0] > SPECTRUM_MAX_AGENTS:
+            raise ValueError('contraction: %d agents, more than SPECTRUM_MAX_AGENTS = %d (a dense '
+                             'n x n matrix and its full spectrum)' % (a.shape[0], SPECTRUM_MAX_AGENTS))
+        a = a.toarray()
     kappa = _iteration_spectrum(a)
     if kappa.size == 0:
         return 0.0
