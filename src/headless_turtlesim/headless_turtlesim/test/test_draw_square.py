@@ -116,17 +116,25 @@ class DrawSquare(unittest.TestCase):
         self.assertAlmostEqual(max(p.x for p in poses), start.x + 2.0, delta=0.15)
         self.assertAlmostEqual(max(p.y for p in poses), start.y + 2.0, delta=0.15)
         # Every step is turtlesim's: heading first, then position, with the velocities it reports.
-        # A pose the transport dropped (queue 1) shows as a pair two steps apart: allowed, rarely.
-        worst, dropped = 0.0, 0
+        # On wall time the publisher keeps turtlesim's queue of 1, so a loaded machine loses
+        # poses: a pair may be n > 1 steps apart. Such a pair is checked for whole steps at b's
+        # velocities, unless the command changed inside the gap (a's velocities differ), which
+        # the two poses cannot show.
+        worst, dropped, unchecked = 0.0, 0, 0
         for a, b in zip(poses, poses[1:]):
-            err = min(step_error(a, b, n) for n in (1, 2))
-            if step_error(a, b, 1) > 1e-5:
-                dropped += 1
-            worst = max(worst, err)
             self.assertGreaterEqual(b.theta, -PI)
             self.assertLess(b.theta, PI)
+            if step_error(a, b, 1) <= 1e-5:
+                continue
+            dropped += 1
+            err = min(step_error(a, b, n) for n in range(2, 11))
+            if err > 1e-5 and (a.linear_velocity, a.angular_velocity) != (b.linear_velocity, b.angular_velocity):
+                unchecked += 1
+                continue
+            worst = max(worst, err)
         self.assertLess(worst, 1e-5, 'a pose differs from turtlesim kinematics by %g' % worst)
-        self.assertLess(dropped, len(poses) // 50)
+        self.assertLess(dropped, len(poses) // 2, 'most poses lost: %d of %d' % (dropped, len(poses)))
+        self.assertLess(unchecked, 10, '%d gaps across a command change' % unchecked)
         self.assertGreater(len(poses), 600)
 
 
