@@ -1,6 +1,7 @@
 <launch>
   <!-- The report's test series 2: the square, then the top-left turtle is driven away (its controller paused) and the other three keep the formation around it; released, all four hold the square.
        roslaunch launch/series2.launch [seed:=N] [real_time_factor:=F] [record:=true bag:=FILE]
+       [safety:=true|false] [safety_distance:=M]
        The scenario node carries out the steps, logs each one and a PASS/FAIL summary, and then
        (exit_when_done:=true, the default) ends the launch. -->
   <arg name="seed" default="2"/>
@@ -10,6 +11,8 @@
   <arg name="sim" default="headless"/>
   <arg name="snapshot_path" default="$(env HOME)/.ros/series2.png"/>
   <arg name="exit_when_done" default="true"/>
+  <arg name="safety" default="true"/>            <!-- the safety_filter on every cmd_vel -->
+  <arg name="safety_distance" default="0.5"/>    <!-- m between centres -->
   <include file="$(find formation_stabilization)/launch/formation.launch">
     <arg name="formation" value="square"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -18,6 +21,8 @@
     <arg name="bag" value="$(arg bag)"/>
     <arg name="sim" value="$(arg sim)"/>
     <arg name="snapshot_path" value="$(arg snapshot_path)"/>
+    <arg name="safety" value="$(arg safety)"/>
+    <arg name="safety_distance" value="$(arg safety_distance)"/>
   </include>
   <node pkg="formation_stabilization" type="scenario" name="scenario" output="screen"
         required="$(arg exit_when_done)">

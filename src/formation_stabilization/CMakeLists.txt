@@ -11,7 +11,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
-  nodes/scenario nodes/lossy_relay
+  nodes/scenario nodes/lossy_relay nodes/safety_filter
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,13 +1,16 @@
 <launch>
   <!-- The robot-side nodes of one agent, in its namespace: pose_conv turns the simulator's (or
        the localization's) pose into robot_pose, first_turn_then_move drives to the goal.
-       lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers. -->
+       lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers;
+       safety:=true makes the controller publish cmd_vel_wanted, which the central safety_filter
+       turns into cmd_vel (formation.launch starts it). -->
   <arg name="agent"/>
   <arg name="respawn" default="false"/>
   <arg name="lossy" default="false"/>
   <arg name="drop" default="0.2"/>
   <arg name="max_delay" default="0.3"/>
   <arg name="seed" default="0"/>
+  <arg name="safety" default="true"/>
   <group ns="$(arg agent)">
     <node pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
       <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
@@ -22,6 +25,7 @@
     </node>
     <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
           respawn="$(arg respawn)">
+      <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
       <!-- turtlesim's world: a goal beyond it is not followed -->
       <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     </node>

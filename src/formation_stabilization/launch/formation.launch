@@ -15,6 +15,8 @@
   <arg name="lossy" default="false"/>        <!-- drop and delay robot poses (lossy_relay) -->
   <arg name="drop" default="0.2"/>
   <arg name="max_delay" default="0.3"/>
+  <arg name="safety" default="true"/>           <!-- safety_filter between every controller and its robot -->
+  <arg name="safety_distance" default="0.5"/>   <!-- m between centres (formation_stabilization.safety.DEFAULTS) -->
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -38,6 +40,15 @@
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
   </node>
 
+  <!-- safety:=true: the controllers publish cmd_vel_wanted (agent.launch); this node keeps every
+       pair safety_distance apart and clear of the walls, and publishes cmd_vel. -->
+  <node if="$(arg safety)" pkg="formation_stabilization" type="safety_filter" name="safety_filter"
+        output="screen" respawn="$(arg respawn)" required="$(arg required)">
+    <!-- in a sub-namespace: the config's own rate and other keys are the formation node's -->
+    <rosparam command="load" file="$(arg config)" ns="formation_config"/>
+    <param name="safety_distance" value="$(arg safety_distance)"/>
+  </node>
+
   <node pkg="formation_stabilization" type="spawn_agents" name="spawn_agents" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -45,8 +56,8 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed)"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety)"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
-        args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel)|/formation_stabilization/shape_error|/scenario/events'"/>
+        args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>
 </launch>

@@ -43,7 +43,7 @@ DEFAULTS = dict(
     wall_margin=0.25,      # m, centre to wall (half the default safety distance: a robot's radius)
     max_linear=0.5,        # m/s, first_turn_then_move's default cap
     max_angular=1.5,       # rad/s, idem
-    bias=1.0,              # right turn per unit approach speed near a neighbour (0 = none)
+    bias=3.0,              # right turn per unit approach speed near a neighbour (0 = none)
     bias_range=0.3,        # m beyond Ds where the right bias starts
 )
 

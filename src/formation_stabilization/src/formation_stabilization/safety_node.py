@@ -1,0 +1,202 @@
+"""The safety_filter node: every controller's wanted command in, collision-free cmd_vel out.
+
+A central node, like the formation node: it sees every agent's robot_pose, and at ``~rate`` it
+filters the latest wanted command of every agent through one safety barrier QP
+(formation_stabilization.safety) and publishes the result on the agent's cmd_vel. The launch
+files put it between first_turn_then_move (remapped to publish cmd_vel_wanted) and the robot
+when ``safety:=true``.
+
+Private parameters (defaults):
+    ~agents           list of agent names (required; when unset, ~formation_config/agents: the
+                      launch files load the formation config there)
+    ~safety_distance  m between two robots' centres that is never crossed (0.5)
+    ~look_ahead       m, the point ahead of each robot the barriers act on (0.1)
+    ~gamma            1/s, barrier gain; gamma / ~rate <= 1 (5.0)
+    ~buffer           m added to the look-ahead points' distance: pose lag, turning (0.02)
+    ~wall_margin      m kept between a robot's centre and every wall (0.25)
+    ~max_linear       m/s, ~max_angular rad/s: caps of the filtered command (0.5, 1.5: the controller's)
+    ~bias             right swerve per unit approach speed near a neighbour, breaks deadlocks (3.0)
+    ~bias_range       m beyond the barrier distance where the swerve starts (0.3)
+    ~workspace        [xmin, ymin, xmax, ymax] of the walls (turtlesim's world)
+    ~rate             filter steps per second, ROS time (20.0)
+    ~command_timeout  s: an agent whose wanted command is older is not ours (0.25): nothing is
+                      published for it (a paused controller, a person driving) and it counts as
+                      a still obstacle
+    ~pose_timeout     s: an agent whose pose is older gets zero velocity (1.0)
+    ~blocked_after    s a robot that wants to move may be held still before it is reported (5.0)
+    ~frame_id         frame of robot_pose (world)
+
+Per agent (relative names): subscribes <agent>/robot_pose (geometry_msgs/PoseStamped) and
+<agent>/cmd_vel_wanted (geometry_msgs/Twist); publishes <agent>/cmd_vel (geometry_msgs/Twist).
+Publishes ~closest_approach (std_msgs/Float64, m between the two closest centres, every step)
+and ~blocked (std_msgs/String, latched: the agents held still for ~blocked_after, comma
+separated, empty when none).
+"""
+import math
+import sys
+import threading
+
+import numpy as np
+import rospy
+from geometry_msgs.msg import PoseStamped, Twist
+from std_msgs.msg import Float64, String
+
+from first_turn_then_move.control import quaternion_yaw
+from formation_stabilization import safety
+from formation_stabilization.launching import WORLD
+
+LOG_PERIOD = 5.0
+
+NODE_DEFAULTS = dict(rate=20.0, command_timeout=0.25, pose_timeout=1.0, blocked_after=5.0)
+
+
+class SafetyFilterNode:
+    """Latest pose and wanted command of every agent; one filter step per tick."""
+
+    def __init__(self, agents, filt, opts, frame_id):
+        self.agents = agents
+        self.filt = filt
+        self.opts = opts
+        self.frame_id = frame_id.lstrip('/')
+        n = len(agents)
+        self.lock = threading.Lock()
+        self.poses = np.zeros((n, 3))
+        self.pose_t = [None] * n
+        self.wanted = np.zeros((n, 2))
+        self.wanted_t = [None] * n
+        self.last_tick = None
+        self.monitor = safety.Blocked(n, filt.look_ahead, after=opts['blocked_after'])
+        self.cmd_pubs = [rospy.Publisher('%s/cmd_vel' % a, Twist, queue_size=1) for a in agents]
+        self.closest_pub = rospy.Publisher('~closest_approach', Float64, queue_size=1)
+        self.blocked_pub = rospy.Publisher('~blocked', String, queue_size=1, latch=True)
+        self.blocked_pub.publish(String(''))
+        self.blocked = set()
+        self.subs = []
+        for i, a in enumerate(agents):
+            self.subs.append(rospy.Subscriber('%s/robot_pose' % a, PoseStamped, self.on_pose, i, queue_size=1))
+            self.subs.append(rospy.Subscriber('%s/cmd_vel_wanted' % a, Twist, self.on_wanted, i, queue_size=1))
+
+    def on_pose(self, msg, i):
+        p, o = msg.pose.position, msg.pose.orientation
+        yaw = quaternion_yaw(o.x, o.y, o.z, o.w)
+        if msg.header.frame_id.lstrip('/') != self.frame_id or yaw is None \
+                or not (math.isfinite(p.x) and math.isfinite(p.y)):
+            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: ignoring a %s/robot_pose in frame %r '
+                                   'or with a non-finite pose' % (self.agents[i], msg.header.frame_id))
+            return
+        with self.lock:
+            self.poses[i] = (p.x, p.y, yaw)
+            self.pose_t[i] = rospy.Time.now().to_sec()
+
+    def on_wanted(self, msg, i):
+        v, w = msg.linear.x, msg.angular.z
+        if not (math.isfinite(v) and math.isfinite(w)):
+            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: ignoring a non-finite %s/cmd_vel_wanted'
+                                   % self.agents[i])
+            return
+        with self.lock:
+            self.wanted[i] = (v, w)
+            self.wanted_t[i] = rospy.Time.now().to_sec()
+
+    def tick(self):
+        now = rospy.Time.now().to_sec()
+        with self.lock:
+            if self.last_tick is not None and now < self.last_tick:
+                rospy.logwarn('safety_filter: ROS time moved backwards: forgetting every pose and command')
+                self.pose_t = [None] * len(self.agents)
+                self.wanted_t = [None] * len(self.agents)
+            self.last_tick = now
+            known = np.array([t is not None and now - t <= self.opts['pose_timeout'] for t in self.pose_t])
+            active = np.array([t is not None and now - t <= self.opts['command_timeout'] for t in self.wanted_t])
+            poses, wanted = self.poses[known].copy(), self.wanted[known].copy()
+        out = np.zeros((len(self.agents), 2))
+        if known.any():
+            res = self.filt.filter(poses, wanted, active[known])
+            out[known] = res.cmd
+            self._report(now, np.flatnonzero(known), poses, wanted, res, active[known])
+        blind = [self.agents[i] for i in np.flatnonzero(active & ~known)]
+        if blind:
+            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no fresh robot_pose from %s: zero velocity'
+                                   % ', '.join(blind))
+        for i in np.flatnonzero(active):
+            cmd = Twist()
+            cmd.linear.x, cmd.angular.z = out[i]
+            self.cmd_pubs[i].publish(cmd)
+
+    def _report(self, now, idx, poses, wanted, res, active):
+        d, a, b = self.filt.closest_approach(poses)
+        if math.isfinite(d):
+            self.closest_pub.publish(Float64(d))
+        names = [self.agents[idx[k]] for k in np.flatnonzero(res.acted & active)]
+        if names:
+            rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: changed the commands of %s (closest '
+                                   'approach %.2f m, %s-%s)' % (', '.join(names), d, self.agents[idx[a]],
+                                                                 self.agents[idx[b]]))
+        if res.stopped:
+            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no safe command for %s (already closer '
+                                   'than allowed): stopped' % ', '.join(self.agents[idx[k]] for k in res.stopped))
+        for k in self.monitor.update(now, poses, wanted * active[:, None], res.cmd):
+            rospy.logwarn('safety_filter: %s has been held still for %.1f s although it wants to move'
+                          % (self.agents[idx[k]], self.opts['blocked_after']))
+        held = {self.agents[idx[k]] for k, t in enumerate(self.monitor.held_for(now))
+                if t >= self.opts['blocked_after']}
+        if held != self.blocked:
+            self.blocked = held
+            self.blocked_pub.publish(String(','.join(sorted(held))))
+
+    def stop(self):
+        """One zero command to every agent we drive, at shutdown."""
+        with self.lock:
+            mine = [i for i, t in enumerate(self.wanted_t) if t is not None]
+        for i in mine:
+            self.cmd_pubs[i].publish(Twist())
+
+
+def read_params():
+    """The node's private parameters, checked; logfatal naming each bad one, then exit 1."""
+    problems = []
+    agents = rospy.get_param('~agents', rospy.get_param('~formation_config/agents', None))
+    if not isinstance(agents, list) or not agents or not all(isinstance(a, str) and a for a in agents) \
+            or len(set(agents)) != len(agents):
+        problems.append(('agents', 'must be a non-empty list of distinct names, got %r' % (agents,)))
+    fparams = {k: rospy.get_param('~' + k, v) for k, v in safety.DEFAULTS.items()}
+    problems += safety.validate(fparams)
+    opts = {k: rospy.get_param('~' + k, v) for k, v in NODE_DEFAULTS.items()}
+    for k, v in opts.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+            problems.append((k, 'must be a finite number > 0, got %r' % (v,)))
+    if not problems and fparams['gamma'] / opts['rate'] > 1.0:
+        problems.append(('gamma', 'gamma / rate must be <= 1 for the barrier to hold between steps, '
+                         'got %g / %g' % (fparams['gamma'], opts['rate'])))
+    ws = rospy.get_param('~workspace', [0.0, 0.0, WORLD, WORLD])
+    if not (isinstance(ws, list) and len(ws) == 4
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in ws)
+            and ws[0] < ws[2] and ws[1] < ws[3]):
+        problems.append(('workspace', 'must be [xmin, ymin, xmax, ymax] with xmin < xmax, ymin < ymax, got %r' % (ws,)))
+    frame_id = rospy.get_param('~frame_id', 'world')
+    if not isinstance(frame_id, str) or not frame_id.lstrip('/'):
+        problems.append(('frame_id', 'must be a non-empty frame name, got %r' % (frame_id,)))
+    if problems:
+        for name, reason in problems:
+            rospy.logfatal('safety_filter: bad parameter ~%s: %s' % (name, reason))
+        sys.exit(1)
+    return agents, safety.SafetyFilter(world=ws, **fparams), {k: float(v) for k, v in opts.items()}, frame_id
+
+
+def main():
+    """Runs the safety_filter node until shutdown (see the module docstring)."""
+    rospy.init_node('safety_filter')
+    agents, filt, opts, frame_id = read_params()
+    node = SafetyFilterNode(agents, filt, opts, frame_id)
+    rospy.on_shutdown(node.stop)
+    rospy.loginfo('safety_filter: %d agents, safety distance %.2f m (look-ahead %.2f m, walls %.2f m), %.0f Hz'
+                  % (len(agents), filt.safety_distance, filt.look_ahead, filt.wall_margin, opts['rate']))
+    rate = rospy.Rate(opts['rate'])
+    while not rospy.is_shutdown():
+        node.tick()
+        try:
+            rate.sleep()
+        except rospy.ROSTimeMovedBackwardsException:
+            continue
+        except rospy.ROSInterruptException:
+            break
