@@ -17,9 +17,10 @@ h(t + dt) = h + 2 dp^T du dt + |du|^2 dt^2 >= (1 - gamma dt) h, so gamma dt <= 1
 for single integrators; ``buffer`` absorbs the unicycle's turning during a step and pose lag.
 
 u = 0 for every robot satisfies every constraint whenever the robots are in the safe set, so the
-QP is feasible there. When it is not (a pair already too close, say because a person drove a
-robot there), the robots of the violated constraints stop and the rest are solved again with
-them held still.
+QP is feasible there. A pair already too close (late poses, a robot a person drove there) is
+asked to separate only as fast as the caps allow in any direction; when the QP is still
+infeasible, the robots of the violated constraints stop and the rest are solved again with them
+held still.
 
 Deadlock: two robots head-on on a line would both stop at Ds. Before the QP every robot that is
 close to a neighbour (within ``bias_range`` of Ds) and moving toward it has a part of that
@@ -39,7 +40,8 @@ DEFAULTS = dict(
     safety_distance=0.5,   # m, between centres
     look_ahead=0.1,        # m, l
     gamma=5.0,             # 1/s, class-K gain (gamma * 0.05 s command period = 0.25 <= 1)
-    buffer=0.02,           # m, added to the point distance (turning within a step, pose lag)
+    buffer=0.1,            # m, added to the point distance: turning within a step, pose and command lag
+                           # (0.02 m let live 8-turtle runs on a loaded machine come 0.41 m close)
     wall_margin=0.25,      # m, centre to wall (half the default safety distance: a robot's radius)
     max_linear=0.5,        # m/s, first_turn_then_move's default cap
     max_angular=1.5,       # rad/s, idem
@@ -143,6 +145,8 @@ class SafetyFilter:
         self.point_distance = self.safety_distance + 2.0 * self.look_ahead + self.buffer
         # fastest a look-ahead point can move within the caps (for pruning constraints)
         self.max_point_speed = math.hypot(self.max_linear, self.max_angular * self.look_ahead)
+        # a violated pair separates at this look-ahead point speed: any direction can do it
+        self.separation_speed = 0.5 * min(self.max_linear, self.max_angular * self.look_ahead)
         self.solve_qp = SOLVERS[solver]
         self.qps = 0   # QPs solved so far (for the benchmark's cost figures)
 
@@ -202,6 +206,10 @@ class SafetyFilter:
                 continue
             row = np.zeros(m)
             b = self.gamma * hij
+            if hij < 0:
+                # already too close (late poses, a robot driven by hand): ask for a separation
+                # speed the caps can give, so that the pair can recover instead of freezing
+                b = max(b, -r * self.separation_speed)
             for k, sign in ((i, -2.0), (j, 2.0)):
                 if col[k] >= 0:
                     row[2 * col[k]:2 * col[k] + 2] = sign * d

@@ -12,14 +12,14 @@ Private parameters (defaults):
     ~safety_distance  m between two robots' centres that is never crossed (0.5)
     ~look_ahead       m, the point ahead of each robot the barriers act on (0.1)
     ~gamma            1/s, barrier gain; gamma / ~rate <= 1 (5.0)
-    ~buffer           m added to the look-ahead points' distance: pose lag, turning (0.02)
+    ~buffer           m added to the look-ahead points' distance: pose and command lag, turning (0.1)
     ~wall_margin      m kept between a robot's centre and every wall (0.25)
     ~max_linear       m/s, ~max_angular rad/s: caps of the filtered command (0.5, 1.5: the controller's)
     ~bias             right swerve per unit approach speed near a neighbour, breaks deadlocks (3.0)
     ~bias_range       m beyond the barrier distance where the swerve starts (0.3)
     ~workspace        [xmin, ymin, xmax, ymax] of the walls (turtlesim's world)
     ~rate             filter steps per second, ROS time (20.0)
-    ~command_timeout  s: an agent whose wanted command is older is not ours (0.25): nothing is
+    ~command_timeout  s: an agent whose wanted command is older is not ours (1.0): nothing is
                       published for it (a paused controller, a person driving) and it counts as
                       a still obstacle
     ~pose_timeout     s: an agent whose pose is older gets zero velocity (1.0)
@@ -47,7 +47,9 @@ from formation_stabilization.launching import WORLD
 
 LOG_PERIOD = 5.0
 
-NODE_DEFAULTS = dict(rate=20.0, command_timeout=0.25, pose_timeout=1.0, blocked_after=5.0)
+# command_timeout is turtlesim's own command timeout: an agent we stop driving keeps its last
+# command that long in the simulator, so it only counts as a still obstacle after it.
+NODE_DEFAULTS = dict(rate=20.0, command_timeout=1.0, pose_timeout=1.0, blocked_after=5.0)
 
 
 class SafetyFilterNode:
@@ -106,15 +108,19 @@ class SafetyFilterNode:
                 self.pose_t = [None] * len(self.agents)
                 self.wanted_t = [None] * len(self.agents)
             self.last_tick = now
-            known = np.array([t is not None and now - t <= self.opts['pose_timeout'] for t in self.pose_t])
+            # an agent whose pose is old is still an obstacle where it was last seen (it gets zero
+            # velocity, so it should still be there); one never seen is nowhere we know of
+            seen = np.array([t is not None for t in self.pose_t])
+            fresh = np.array([t is not None and now - t <= self.opts['pose_timeout'] for t in self.pose_t])
             active = np.array([t is not None and now - t <= self.opts['command_timeout'] for t in self.wanted_t])
-            poses, wanted = self.poses[known].copy(), self.wanted[known].copy()
+            poses, wanted = self.poses[seen].copy(), self.wanted[seen].copy()
         out = np.zeros((len(self.agents), 2))
-        if known.any():
-            res = self.filt.filter(poses, wanted, active[known])
-            out[known] = res.cmd
-            self._report(now, np.flatnonzero(known), poses, wanted, res, active[known])
-        blind = [self.agents[i] for i in np.flatnonzero(active & ~known)]
+        if seen.any():
+            res = self.filt.filter(poses, wanted, (active & fresh)[seen])
+            out[seen] = res.cmd
+            out[~fresh] = 0.0
+            self._report(now, np.flatnonzero(seen), poses, np.where((active & fresh)[seen, None], wanted, 0.0), res)
+        blind = [self.agents[i] for i in np.flatnonzero(active & ~fresh)]
         if blind:
             rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no fresh robot_pose from %s: zero velocity'
                                    % ', '.join(blind))
@@ -123,11 +129,11 @@ class SafetyFilterNode:
             cmd.linear.x, cmd.angular.z = out[i]
             self.cmd_pubs[i].publish(cmd)
 
-    def _report(self, now, idx, poses, wanted, res, active):
+    def _report(self, now, idx, poses, wanted, res):
         d, a, b = self.filt.closest_approach(poses)
         if math.isfinite(d):
             self.closest_pub.publish(Float64(d))
-        names = [self.agents[idx[k]] for k in np.flatnonzero(res.acted & active)]
+        names = [self.agents[idx[k]] for k in np.flatnonzero(res.acted & (np.abs(wanted).max(axis=1) > 0))]
         if names:
             rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: changed the commands of %s (closest '
                                    'approach %.2f m, %s-%s)' % (', '.join(names), d, self.agents[idx[a]],
@@ -135,11 +141,13 @@ class SafetyFilterNode:
         if res.stopped:
             rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no safe command for %s (already closer '
                                    'than allowed): stopped' % ', '.join(self.agents[idx[k]] for k in res.stopped))
-        for k in self.monitor.update(now, poses, wanted * active[:, None], res.cmd):
+        # the monitor keeps one slot per agent: agents not seen yet count as not held
+        full = np.zeros((len(self.agents), 3)), np.zeros((len(self.agents), 2)), np.zeros((len(self.agents), 2))
+        full[0][idx], full[1][idx], full[2][idx] = poses, wanted, res.cmd
+        for k in self.monitor.update(now, *full):
             rospy.logwarn('safety_filter: %s has been held still for %.1f s although it wants to move'
-                          % (self.agents[idx[k]], self.opts['blocked_after']))
-        held = {self.agents[idx[k]] for k, t in enumerate(self.monitor.held_for(now))
-                if t >= self.opts['blocked_after']}
+                          % (self.agents[k], self.opts['blocked_after']))
+        held = {self.agents[k] for k, t in enumerate(self.monitor.held_for(now)) if t >= self.opts['blocked_after']}
         if held != self.blocked:
             self.blocked = held
             self.blocked_pub.publish(String(','.join(sorted(held))))

@@ -181,14 +181,23 @@ def test_wall_is_kept():
 
 def test_infeasible_robots_stop_and_the_rest_are_filtered():
     f = SafetyFilter()
-    # robots 0 and 1 overlap (no cap lets them separate at the rate the barrier asks): stopped;
-    # robot 2 far away keeps its wanted command
-    poses = np.array([[5.0, 5.0, 0.0], [5.01, 5.0, math.pi], [1.5, 1.5, 0.0]])
-    wanted = np.array([[0.5, 0.0], [0.5, 0.0], [0.3, 0.2]])
-    r = f.filter(poses, wanted)
-    assert r.stopped == [0, 1]
-    np.testing.assert_allclose(r.cmd[:2], 0.0)
-    np.testing.assert_allclose(r.cmd[2], wanted[2], atol=1e-6)
+    # robot 0 is too close to two still robots (not ours) on either side: it cannot separate from
+    # both, so it stops; robot 3 far away keeps its wanted command
+    poses = np.array([[5.0, 5.0, 0.0], [5.3, 5.0, math.pi], [4.7, 5.0, 0.0], [1.5, 1.5, 0.0]])
+    wanted = np.array([[0.5, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, 0.2]])
+    r = f.filter(poses, wanted, active=[True, False, False, True])
+    assert r.stopped == [0]
+    np.testing.assert_allclose(r.cmd[0], 0.0)
+    np.testing.assert_allclose(r.cmd[3], wanted[3], atol=1e-6)
+
+
+def test_too_close_pair_separates():
+    # late poses left two robots closer than allowed: the filter backs them apart, it does not freeze them
+    f = SafetyFilter()
+    history = drive(f, [[5.0, 5.0, 0.0], [5.4, 5.0, math.pi]], lambda poses: np.array([[0.3, 0.0], [0.3, 0.0]]), 5.0)
+    # the barrier acts on the look-ahead points: their distance never shrinks and ends safe
+    d = [float(np.hypot(*np.subtract(*look_ahead_points(p, f.look_ahead)))) for p in history]
+    assert min(d) >= d[0] - 1e-3 and d[-1] >= f.point_distance
 
 
 def test_inactive_robot_is_an_obstacle_and_left_alone():
