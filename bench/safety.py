@@ -2,6 +2,7 @@
 """Benchmark of the safety filter on the ROS-free model of the loop, with and without it.
 
     /usr/bin/python3 bench/safety.py [--runs 200] [--jobs 2] [--out bench/safety.md] [--picture bench/safety.png]
+                                     [--log FILE] [--max-wall S]
 
 Scenarios (each from --runs seeded random starts, run once without and once with the filter):
   series1  the report's four turtles, spawned as spawn_agents does (seed k), square then line
@@ -11,9 +12,13 @@ Scenarios (each from --runs seeded random starts, run once without and once with
            (config/swap8.yaml)
 It writes a markdown table (--out), a picture of one swap8 crossing with and without the filter
 (--picture), and the cost per QP of cvxopt and scipy (SLSQP) on the same problems.
+--log FILE appends every finished run to FILE (one JSON line each) and skips the runs already in
+it, so an interrupted benchmark can be continued; --max-wall S stops starting runs after S seconds
+and writes the table of the runs done (the table says how many of each).
 Needs the workspace's modules on the path: source devel/setup.bash (or make bench).
 """
 import argparse
+import json
 import math
 import os
 import sys
@@ -102,7 +107,11 @@ def table(results, runs, distance):
     row('time to formation with / without the filter, median / worst', ratio)
     row('time to formation without, median (s simulated)', lambda rs: '%.1f' % np.median([r[2]['time'] for r in rs]))
     row('QPs solved per run with the filter, median', lambda rs: '%d' % np.median([r[3]['qps'] for r in rs]))
-    return '\n'.join(rows) + '\n\n%d runs of each, seeds 0-%d.\n' % (runs, runs - 1)
+    counts = ', '.join('%d of %s' % (len(by[n]), n) for n in names)
+    done = set(len(by[n]) for n in names)
+    if done == {runs}:
+        return '\n'.join(rows) + '\n\n%d runs of each, seeds 0-%d.\n' % (runs, runs - 1)
+    return '\n'.join(rows) + '\n\nRuns done: %s (of %d asked for each; seeds from 0 up).\n' % (counts, runs)
 
 
 def qp_cost(seed=0):
@@ -167,16 +176,32 @@ def main():
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--out', default=os.path.join(HERE, 'safety.md'))
     ap.add_argument('--picture', default=os.path.join(HERE, 'safety.png'))
+    ap.add_argument('--log', help='append finished runs here (JSON lines) and skip those already in it')
+    ap.add_argument('--max-wall', type=float, default=math.inf, help='s after which no run is started')
     args = ap.parse_args()
     distance = safety.DEFAULTS['safety_distance']
-    jobs = [(n, s) for n in ('series1', 'series3', 'swap8') for s in range(args.runs)]
+    results = []
+    if args.log and os.path.exists(args.log):
+        with open(args.log) as f:
+            results = [tuple(json.loads(line)) for line in f if line.strip()]
+        results = [r for r in results if r[1] < args.runs]
+    have = {(r[0], r[1]) for r in results}
+    # seed by seed, so that a run stopped early has about as many of each scenario
+    jobs = [(n, s) for s in range(args.runs) for n in ('series1', 'series3', 'swap8') if (n, s) not in have]
     t0 = time.monotonic()
+    log = open(args.log, 'a') if args.log else None
     with Pool(args.jobs) as pool:
-        results = []
-        for k, r in enumerate(pool.imap_unordered(one, jobs, chunksize=4)):
+        for k, r in enumerate(pool.imap(one, jobs)):
             results.append(r)
-            if (k + 1) % 50 == 0:
+            if log:
+                log.write(json.dumps(r) + '\n')
+                log.flush()
+            if (k + 1) % 10 == 0:
                 sys.stderr.write('%d/%d runs, %.0f s\n' % (k + 1, len(jobs), time.monotonic() - t0))
+            if time.monotonic() - t0 > args.max_wall:
+                sys.stderr.write('--max-wall %g s reached after %d runs\n' % (args.max_wall, k + 1))
+                pool.terminate()
+                break
     results.sort(key=lambda r: (r[0], r[1]))
     md = ['# Safety filter: %d random starts each, with and without it' % args.runs, '',
           'Produced by `/usr/bin/python3 bench/safety.py --runs %d` (the ROS-free model of the loop, '
@@ -191,7 +216,8 @@ def main():
     off = sorted((r[2]['closest'], r[1]) for r in results if r[0] == 'series1')
     md += ['', 'series 1 seeds that come closest without the filter: %s'
            % ', '.join('%d (%.3f m)' % (s, d) for d, s in off[:5])]
-    md += ['', 'Wall time: %.0f s with %d processes.' % (time.monotonic() - t0, args.jobs), '']
+    md += ['', 'Wall time: %.0f s with %d processes%s.' % (time.monotonic() - t0, args.jobs,
+                                                          ' (continued from %s)' % args.log if have else ''), '']
     with open(args.out, 'w') as f:
         f.write('\n'.join(md))
     picture(args.picture, 0, distance)

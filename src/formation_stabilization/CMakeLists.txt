@@ -35,9 +35,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
   # the safety filter: collision courses keep safety_distance and still reach the formation
-  # (head-on pair, eight turtles swapping across a circle; series 1 from a seed, 1, whose
-  # turtles come 0.48 m close without the filter in bench/safety.py's model)
-  add_rostest(test/safety.test ARGS config:=${PROJECT_SOURCE_DIR}/config/swap2.yaml seed:=1)
-  add_rostest(test/safety.test ARGS config:=${PROJECT_SOURCE_DIR}/config/swap8.yaml seed:=1)
-  add_rostest(test/safety_series1.test ARGS seed:=1)
+  # (head-on pair, eight turtles swapping across a circle; series 1 from a seed, 24, whose
+  # turtles come 0.17 m close without the filter, in bench/safety.py's model and live)
+  add_rostest(test/safety.test ARGS case:=swap2 seed:=1)
+  add_rostest(test/safety.test ARGS case:=swap8 seed:=1)
+  add_rostest(test/safety_series1.test ARGS seed:=24)
 endif()

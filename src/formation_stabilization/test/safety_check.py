@@ -76,6 +76,7 @@ class Safety(unittest.TestCase):
                 time.sleep(0.1)
             rospy.loginfo('safety_check: series passed; closest approach %.3f m %s' % closest.closest)
         distance = rospy.get_param('~distance')
+        self.assertIsNotNone(closest.closest[1], 'no two turtles\' poses seen')
         self.assertGreaterEqual(closest.closest[0], distance, 'turtles %s came %.3f m close (< %.2f m)'
                                 % (closest.closest[1], closest.closest[0], distance))
         if rospy.get_param('~safety', True):

@@ -25,10 +25,12 @@ held still.
 Deadlock: two robots head-on on a line would both stop at Ds. Before the QP every robot that is
 close to a neighbour (within ``bias_range`` of Ds) and moving toward it has a part of that
 approach speed turned to its right (``bias``), so both swerve to their own right and pass;
-a group swapping places forms a roundabout. The rule is deterministic and only acts near
+a group swapping places forms a roundabout. A robot turning in place while it faces a
+neighbour is biased the same way (see ``biased``). The rule is deterministic and only acts near
 neighbours. ``Blocked`` reports a robot the filter has held still for long although it wanted
 to move.
 """
+import functools
 import math
 
 import numpy as np
@@ -66,6 +68,14 @@ def validate(params):
         elif value <= 0:
             problems.append((name, 'must be > 0, got %r' % (value,)))
     return problems
+
+
+@functools.lru_cache(maxsize=None)
+def _pair_indices(n):
+    """(i, j) index arrays of every pair i < j of n robots (cached: called every step)."""
+    i, j = np.triu_indices(n, 1)
+    i.flags.writeable = j.flags.writeable = False
+    return i, j
 
 
 def look_ahead_points(poses, l):
@@ -153,7 +163,7 @@ class SafetyFilter:
     # --- the pieces ----------------------------------------------------------------------------
     def pair_barriers(self, points):
         """h_ij for i < j: (pairs (k, 2) int, h (k,))."""
-        i, j = np.triu_indices(len(points), 1)
+        i, j = _pair_indices(len(points))
         d = points[i] - points[j]
         return np.column_stack((i, j)), (d * d).sum(axis=1) - self.point_distance ** 2
 
@@ -170,10 +180,21 @@ class SafetyFilter:
         h = np.column_stack((x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off)).ravel()
         return idx, normals, h
 
-    def biased(self, points, u_hat, pairs, h):
-        """Wanted point velocities with the deadlock-breaking right turn near neighbours."""
+    def biased(self, points, u_hat, pairs, h, theta=None, v=None):
+        """Wanted point velocities with the deadlock-breaking right turn near neighbours.
+
+        A robot turning in place (wanted v <= 0, given ``theta`` and ``v``) while it faces a
+        neighbour counts as approaching it at its point's speed times the cosine of the angle
+        between its heading and the neighbour: otherwise a turn-first controller whose goal is
+        behind the neighbour turns back toward it as fast as the bias turns it away, and the two
+        robots stay facing each other for ever (a livelock the Blocked monitor cannot see, since
+        the robot keeps turning).
+        """
         if self.bias == 0.0 or not len(pairs):
             return u_hat
+        turning = np.zeros(len(points), bool) if v is None else np.asarray(v, float) <= 0.0
+        heading = None if theta is None else np.column_stack((np.cos(theta), np.sin(theta)))
+        speed = np.hypot(u_hat[:, 0], u_hat[:, 1])
         u = u_hat.copy()
         near = h < (self.point_distance + self.bias_range) ** 2 - self.point_distance ** 2
         for (i, j), hij in zip(pairs[near], h[near]):
@@ -185,6 +206,8 @@ class SafetyFilter:
             closeness = min(1.0, (self.point_distance + self.bias_range - r) / self.bias_range)
             for k, nk in ((i, n), (j, -n)):
                 approach = float(u_hat[k] @ nk)
+                if turning[k] and heading is not None:
+                    approach = max(approach, speed[k] * float(heading[k] @ nk))
                 if approach > 0.0:
                     u[k] += self.bias * closeness * approach * np.array([nk[1], -nk[0]])
         return u
@@ -253,7 +276,7 @@ class SafetyFilter:
         u_hat[~active] = 0.0
         pairs, hp = self.pair_barriers(points)
         widx, wn, hw = self.wall_barriers(points)
-        u_nom = self.biased(points, u_hat, pairs, hp)
+        u_nom = self.biased(points, u_hat, pairs, hp, theta, wanted[:, 0])
         u_nom[~active] = 0.0
         fixed_u = np.zeros((n, 2))
         free = list(np.flatnonzero(active))
@@ -313,7 +336,7 @@ class SafetyFilter:
         xy = np.asarray(poses, float).reshape(-1, 3)[:, :2]
         if len(xy) < 2:
             return math.inf, -1, -1
-        i, j = np.triu_indices(len(xy), 1)
+        i, j = _pair_indices(len(xy))
         d = np.hypot(*(xy[i] - xy[j]).T)
         k = int(np.argmin(d))
         return float(d[k]), int(i[k]), int(j[k])

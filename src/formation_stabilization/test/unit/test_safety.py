@@ -225,3 +225,24 @@ def test_bad_parameters_are_named():
     assert [p[0] for p in validate(dict(safety_distance=-0.5))] == ['safety_distance']
     assert [p[0] for p in validate(dict(gamma=float('nan'), bias=-1))] == ['gamma', 'bias']
     assert validate({}) == []
+
+
+
+def test_turn_first_livelock_is_broken():
+    # series 3, seed 15 (bench/safety.py), in the ROS-free closed loop: two of the four turtles
+    # end up facing each other at the barrier with their goals behind each other; with the
+    # turn-first controller, the right bias alone turned each robot away exactly as fast as its
+    # controller turned it back, and the line was never reached. Turning in place toward a
+    # neighbour now counts as approaching it.
+    import os
+    import yaml
+    from formation_stabilization import closed_loop
+    from formation_stabilization.launching import spawn_poses
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, '..', '..', 'config', 'default.yaml')) as fh:
+        cfg = yaml.safe_load(fh)
+    start = np.array(spawn_poses(4, 15))
+    r = closed_loop.run(start, cfg['adjacency'], [(cfg['formations']['line'], 0.0)],
+                        safety=SafetyFilter(), step_timeout=60.0)
+    assert r['reached'], r
+    assert r['closest'] >= DEFAULTS['safety_distance']
