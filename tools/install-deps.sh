@@ -17,7 +17,7 @@ PKGS=(
   python3-std-msgs python3-geometry-msgs python3-std-srvs python3-rosgraph-msgs
   python3-tf2-ros python3-tf2-msgs
   # third-party Python
-  python3-numpy python3-yaml python3-pil python3-matplotlib python3-scipy
+  python3-numpy python3-yaml python3-pil python3-matplotlib python3-scipy python3-cvxopt
   # tests
   python3-pytest python3-hypothesis python3-pyflakes
 )

@@ -11,7 +11,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
-  nodes/scenario nodes/lossy_relay
+  nodes/scenario nodes/lossy_relay nodes/safety_filter
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -36,4 +36,10 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
+  # the safety filter: collision courses keep safety_distance and still reach the formation
+  # (head-on pair, eight turtles swapping across a circle; series 1 from a seed, 24, whose
+  # turtles come 0.17 m close without the filter, in bench/safety.py's model and live)
+  add_rostest(test/safety.test ARGS case:=swap2 seed:=1)
+  add_rostest(test/safety.test ARGS case:=swap8 seed:=1)
+  add_rostest(test/safety_series1.test ARGS seed:=24)
 endif()
