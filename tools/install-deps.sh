@@ -9,7 +9,7 @@
 set -euo pipefail
 PKGS=(
   # build
-  g++ cmake python3-setuptools ros-core-dev ros-message-generation catkin-lint
+  g++ cmake python3-setuptools python3-catkin-pkg ros-core-dev ros-message-generation catkin-lint
   # ROS, as the nodes, launch files and tests use it
   rosbash python3-rospy python3-rosbag python3-rostest python3-roslaunch python3-rosunit
   python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-rosmsg
