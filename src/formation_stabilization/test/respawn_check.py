@@ -22,9 +22,11 @@ from formation_stabilization.spawner import at_default_pose  # noqa: E402
 
 VICTIMS = ['/turtle2/first_turn_then_move', '/turtle0/pose_conv', '/formation_stabilization', '/turtlesim']
 SIMULATOR = '/turtlesim'
-# Poses of one agent this far apart in wall time come from two simulators: a restart takes
-# seconds (a new process), while a running simulator publishes every few milliseconds.
-GAP = 0.5
+# Poses of one agent this far apart in wall time, after mark(), come from two simulators: the
+# running one publishes every 1.6 ms (16 ms steps at 10x), a restart takes a new process. Once
+# the restart took only 0.43 s (the simulator killed at 46.057 s, the new one moving turtle1
+# back at 46.648 s), under the 0.5 s this was, and turtle1 was never seen restored.
+GAP = 0.1
 # m: spawn_agents puts each turtle at the last pose it heard of, which can be one simulator step
 # (8 mm at most) before the last one this test heard of.
 RESTORE_TOL = 0.02
