@@ -5,6 +5,7 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 
 catkin_python_setup()
 
+add_message_files(FILES FormationStatus.msg ScenarioEvent.msg)
 add_service_files(FILES SetFormation.srv SetRotation.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
