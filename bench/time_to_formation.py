@@ -7,8 +7,8 @@ below by its slowest turtle.
 Run after `make build` and sourcing devel/setup.bash:
     /usr/bin/python3 bench/time_to_formation.py [--seeds 20] [--launch square.launch] [--rtf 20]
         [--json FILE] [--max-wall S] [roslaunch args...]
-Time counts from the formation node's first update (~started_at: every agent's pose in) to the
-first moment the simulator's poses come under the shape-error tolerance and then stay there 1 s.
+Time is the formation node's own reached_in (its ~status): from its first update (every agent's
+pose in) to the first moment the shape error comes under the tolerance and then stays there 1 s.
 --json also writes the figures to FILE.
 """
 import argparse
@@ -35,39 +35,28 @@ def one_run(launch, seed, rtf, extra, wall_limit=120.0):
         if not wait_for_launch(proc):
             return None
         rospy.init_node('bench_ttf', anonymous=True, disable_signals=True)
-        fs = '/formation_stabilization'
-        while not rospy.has_param(fs + '/agents'):
-            time.sleep(0.1)
-        agents = rospy.get_param(fs + '/agents')
-        name = rospy.get_param(fs + '/formation')
-        z = np.array(rospy.get_param(fs + '/formations/' + name), float)
-        r = algorithm.rotation_2d(rospy.get_param(fs + '/theta', 0.0))
-        tol = rospy.get_param(fs + '/reached_tolerance', 0.1)
+        from formation_stabilization.status import StatusWatcher, positions
+        watcher = StatusWatcher('/formation_stabilization/status')
+        st = watcher.wait(wall_timeout=max(0.0, deadline - time.monotonic()))
+        if st is None:
+            return None
+        agents = list(st.agents)
         last = {}
         subs = [rospy.Subscriber('/%s/pose' % a, Pose, lambda m, i=i: last.__setitem__(i, (m.x, m.y)))
                 for i, a in enumerate(agents)]
-        below = None
-        while time.monotonic() < deadline:
-            time.sleep(0.005)
-            if not rospy.has_param(fs + '/started_at') or len(last) < len(agents):
-                continue
-            p = np.array([last[i] for i in range(len(agents))])
-            now = rospy.get_time()
-            if algorithm.shape_error(p, z, r) < tol:
-                if below is None:
-                    below, final = now, p
-                elif now - below >= 1.0:
-                    break
-            else:
-                below = None
-        else:
+        # the formation node's own judgement (shape error under tolerance, held 1 s)
+        st = watcher.wait(lambda s: s.reached, wall_timeout=max(0.0, deadline - time.monotonic()))
+        watcher.close()
+        if st is None or len(last) < len(agents):
             return None
+        final = np.array([last[i] for i in range(len(agents))])
+        assert algorithm.shape_error(final, np.array(positions(st)), algorithm.rotation_2d(st.theta)) < 0.1 + 1e-3
         for s in subs:
             s.unregister()
         start = spawn_poses(len(agents), seed)
         bound = max(min_time_to_goal(x, y, th, gx, gy, DEFAULTS['max_linear'], DEFAULTS['max_angular'])
                     for (x, y, th), (gx, gy) in zip(start, final))
-        return below - rospy.get_param(fs + '/started_at'), bound
+        return st.reached_in, bound
     finally:
         stop_roslaunch(proc)
         import rospy

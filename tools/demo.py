@@ -34,32 +34,23 @@ def main():
 
 def watch(launch, png, wall_limit):
     import rospy
-    from std_msgs.msg import Float64
     from std_srvs.srv import Trigger
     deadline = time.monotonic() + wall_limit
     if not wait_for_launch(launch):
         print('demo: roslaunch did not come up', file=sys.stderr)
         return 1
     rospy.init_node('demo_watch', disable_signals=True)
-    tol = rospy.get_param('/formation_stabilization/reached_tolerance', 0.1)
-    state = {'below': None, 'err': None}
-
-    def on_error(msg):
-        state['err'] = msg.data
-        now = rospy.get_time()
-        state['below'] = (state['below'] or now) if msg.data < tol else None
-    rospy.Subscriber('/formation_stabilization/shape_error', Float64, on_error)
-    while time.monotonic() < deadline and launch.poll() is None:
-        if state['below'] is not None and rospy.get_time() - state['below'] >= 1.0:
-            break
-        time.sleep(0.05)
-    else:
-        print('demo: square not reached (last shape error %s)' % state['err'], file=sys.stderr)
+    from formation_stabilization.status import StatusWatcher
+    watcher = StatusWatcher('/formation_stabilization/status')
+    st = watcher.wait(lambda s: s.reached or launch.poll() is not None, max(0.0, deadline - time.monotonic()))
+    if st is None or not st.reached:
+        last = watcher.latest()
+        print('demo: square not reached (last shape error %s)' % (last and round(last.shape_error, 3)), file=sys.stderr)
         return 1
     rospy.wait_for_service('/turtlesim/snapshot', timeout=10)
     r = rospy.ServiceProxy('/turtlesim/snapshot', Trigger)()
-    print('\ndemo: square reached at t=%.1f s simulated (shape error %.3f m); snapshot: %s (%s)\n'
-          % (rospy.get_time(), state['err'], png, r.message))
+    print('\ndemo: %s reached in %.1f s simulated (shape error %.3f m); snapshot: %s (%s)\n'
+          % (st.formation, st.reached_in, st.shape_error, png, r.message))
     return 0 if r.success else 1
 
 

@@ -10,7 +10,6 @@ import time
 import unittest
 
 import rosbag
-import rosgraph
 import rospy
 import rostest
 
@@ -23,11 +22,14 @@ STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch i
 # neighbour test on the other core that chain took up to 12.5 s here, against 4-8 s at 1x.
 
 
-def started(master_uri):
-    """The formation node of the launch on ``master_uri`` has every agent's pose."""
+def wait_started(env, timeout):
+    """Waits (rostopic blocks on the latched status) until the formation node of the launch on
+    env's master has every agent's pose; False after ``timeout`` s."""
     try:
-        return rosgraph.Master('/recording_check', master_uri=master_uri).hasParam('/formation_stabilization/started_at')
-    except Exception:
+        return subprocess.run(['rostopic', 'echo', '-n', '1', '--filter', 'not m.started.is_zero()',
+                               '/formation_stabilization/status'], env=env, timeout=timeout,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0
+    except subprocess.TimeoutExpired:
         return False
 
 
@@ -53,8 +55,8 @@ class Recording(unittest.TestCase):
         procs = set()
         try:
             deadline = time.monotonic() + 60
-            master = env['ROS_MASTER_URI']
-            while not (os.path.exists(bag + '.active') and started(master)):   # every node up, goals flowing
+            self.assertTrue(wait_started(env, 60), 'the formation node did not start')   # goals flowing
+            while not os.path.exists(bag + '.active'):
                 self.assertLess(time.monotonic(), deadline, 'the recording did not start')
                 self.assertIsNone(launch.poll(), 'roslaunch ended early')
                 time.sleep(0.2)

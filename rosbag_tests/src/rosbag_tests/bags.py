@@ -2,12 +2,26 @@
 
 Needs Debian's rosbag Python module, not a ROS master.
 """
-import json
 from collections import defaultdict
 
 import numpy as np
 import rosbag
 import yaml
+
+
+EVENTS_TOPIC = '/scenario/events'
+KIND_NAMES = {0: 'start', 1: 'done', 2: 'summary'}   # formation_stabilization/ScenarioEvent
+
+
+def event_dict(msg):
+    """A recorded formation_stabilization/ScenarioEvent as the dict the checks read: series,
+    step, kind ('start', 'done', 'summary'), what, t (its stamp), ok, duration, agent, detail,
+    and action {'service', 'request'} when the step called a service."""
+    ev = dict(series=msg.series, step=msg.step, kind=KIND_NAMES.get(msg.kind, str(msg.kind)), what=msg.what,
+              t=msg.header.stamp.to_sec(), ok=msg.ok, duration=msg.duration, agent=msg.agent, detail=msg.detail)
+    if msg.service:
+        ev['action'] = dict(service=msg.service, request=yaml.safe_load(msg.request) if msg.request else {})
+    return ev
 
 
 def load_params(bag_path):
@@ -31,8 +45,8 @@ class SeriesBag:
         with rosbag.Bag(path) as bag:
             for topic, msg, t in bag.read_messages():
                 parts = topic.strip('/').split('/')
-                if topic == '/scenario/events':
-                    self.events.append(json.loads(msg.data))
+                if topic == EVENTS_TOPIC:
+                    self.events.append(event_dict(msg))
                 elif len(parts) == 2 and parts[0] in index:
                     agent, kind = parts
                     if kind == 'pose':

@@ -1,22 +1,16 @@
 """What each recorded series must show: the report's claims, checked on a SeriesBag. ROS-free
 apart from the bag reading in rosbag_tests.bags."""
-import math
-
 import numpy as np
 
 from formation_stabilization import algorithm
-from formation_stabilization.launching import WORLD
+from formation_stabilization.series import SERIES
+from headless_turtlesim.kinematics import WORLD
 
 
 def expected_final(bag):
-    """(formation, theta) the series must end in."""
-    series = bag.summary()['series']
-    theta = float(bag.params.get('theta', 0.0))
-    if series == 1:
-        return 'line', theta
-    if series == 2:
-        return 'square', theta
-    return 'line', theta + math.pi / 2
+    """(formation, theta) the series must end in (formation_stabilization.series.SERIES)."""
+    series = SERIES[bag.summary()['series']]
+    return series.final, series.final_theta(float(bag.params.get('theta', 0.0)))
 
 
 def check(bag):

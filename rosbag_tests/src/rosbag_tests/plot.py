@@ -25,7 +25,6 @@ Also importable: plot(bag_path, out_png, title=None), or figure(bag_path,
 title=None) for the matplotlib figure itself.
 """
 import argparse
-import json
 import os
 import re
 import sys
@@ -36,11 +35,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import rosbag  # noqa: E402
 import genpy  # noqa: E402
+import yaml  # noqa: E402
 from first_turn_then_move.control import DEFAULTS as CONTROL_DEFAULTS  # noqa: E402
 from headless_turtlesim.kinematics import CENTER, DT, WORLD  # noqa: E402
+from rosbag_tests.bags import EVENTS_TOPIC, event_dict  # noqa: E402
 
 POSE_TYPE = 'turtlesim/Pose'
-EVENTS_TOPIC = '/scenario/events'
 POSE_RE = re.compile(r'^/([^/]+)/pose$')
 MAX_PATH_POINTS = 2000  # far more than a figure can resolve; keeps plotting fast
 FIGSIZE, DPI = (13.0, 8.0), 100  # the square world and, beside it, a legend of step names
@@ -80,16 +80,14 @@ def load(bag_path):
                 raise BagError('no %s topics matching /<name>/pose in %s' % (POSE_TYPE, bag_path))
             rows = {name: [] for name in pose_topics.values()}
             events = []
-            # Bag receive times (not the JSON "t") put poses and events on one clock,
+            # Bag receive times (not the event's stamp) put poses and events on one clock,
             # whatever epoch the scenario node used for its own "t" field.
             for topic, msg, stamp in bag.read_messages(topics=list(pose_topics) + [EVENTS_TOPIC]):
                 if topic == EVENTS_TOPIC:
                     try:
-                        ev = json.loads(msg.data)
-                    except (ValueError, AttributeError):
+                        events.append((stamp.to_sec(), event_dict(msg)))
+                    except (AttributeError, ValueError, yaml.YAMLError):
                         continue  # a malformed event should not cost the whole figure
-                    if isinstance(ev, dict):
-                        events.append((stamp.to_sec(), ev))
                 else:
                     rows[pose_topics[topic]].append((stamp.to_sec(), msg.x, msg.y, msg.theta,
                                                      msg.linear_velocity))

@@ -1,6 +1,5 @@
 """Tests of the bag plotting tool on a synthetic bag (no turtlesim package or ROS master needed).
 """
-import json
 import math
 import os
 import struct
@@ -13,7 +12,9 @@ import numpy as np
 import pytest
 import rosbag
 from geometry_msgs.msg import PoseStamped, Twist
-from std_msgs.msg import Float64, String
+from std_msgs.msg import Float64
+
+from formation_stabilization.msg import ScenarioEvent
 
 from rosbag_tests import plot as plot_bag
 
@@ -33,9 +34,13 @@ def _lerp(a, b, s):
     return a[0] + (b[0] - a[0]) * s, a[1] + (b[1] - a[1]) * s
 
 
-def _event(bag, t, **ev):
-    ev['t'] = t
-    bag.write('/scenario/events', String(data=json.dumps(ev)), t=genpy.Time.from_sec(T0 + t))
+KINDS = {'start': ScenarioEvent.START, 'done': ScenarioEvent.DONE, 'summary': ScenarioEvent.SUMMARY}
+
+
+def _event(bag, t, kind, **ev):
+    msg = ScenarioEvent(kind=KINDS[kind], **ev)
+    msg.header.stamp = genpy.Time.from_sec(t)
+    bag.write('/scenario/events', msg, t=genpy.Time.from_sec(T0 + t))
 
 
 def make_bag(path):

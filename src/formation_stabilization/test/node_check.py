@@ -2,15 +2,15 @@
 """rostest: the formation node's goals equal equation (1), its services switch the formation and
 rotation, and bad requests are refused while it keeps running."""
 import math
-import time
 import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
+from fixed_poses import FixedPoses
 from formation_stabilization.srv import SetFormation, SetRotation
+from formation_stabilization.status import StatusWatcher, positions, started
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 POSITIONS = [(1.0, 2.0), (8.5, 1.5), (6.0, 9.0), (2.5, 7.0)]
@@ -37,44 +37,16 @@ def equation_1(p, z, theta, h=0.25):
 class FormationNodeTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.goals = {}
         cls.errors = []
-        cls.subs = [rospy.Subscriber('/%s/goal' % n, PoseStamped, cls._on_goal, i) for i, n in enumerate(AGENTS)]
+        cls.fixture = FixedPoses(AGENTS, POSITIONS)
+        cls.goals = cls.fixture.goals
+        cls.wait_goals = staticmethod(cls.fixture.wait_goals)
+        cls.status = StatusWatcher('/formation_stabilization/status')
         cls.err_sub = rospy.Subscriber('/formation_stabilization/shape_error', Float64,
                                        lambda m: cls.errors.append(m.data))
-        cls.pubs = [rospy.Publisher('/%s/robot_pose' % n, PoseStamped, queue_size=1) for n in AGENTS]
-        cls.timer = rospy.Timer(rospy.Duration(0.05), cls._publish)
         rospy.wait_for_service('/formation_stabilization/set_formation', timeout=20)
         cls.set_formation = rospy.ServiceProxy('/formation_stabilization/set_formation', SetFormation)
         cls.set_rotation = rospy.ServiceProxy('/formation_stabilization/set_rotation', SetRotation)
-
-    @classmethod
-    def _on_goal(cls, msg, i):
-        cls.goals[i] = (msg.pose.position.x, msg.pose.position.y, msg.header.frame_id,
-                        msg.pose.orientation.w, rospy.get_time())
-
-    @classmethod
-    def _publish(cls, _event):
-        for i, pub in enumerate(cls.pubs):
-            m = PoseStamped()
-            m.header.stamp = rospy.Time.now()
-            m.header.frame_id = 'world'
-            m.pose.position.x, m.pose.position.y = POSITIONS[i]
-            m.pose.orientation.w = 1.0
-            pub.publish(m)
-
-    def wait_goals(self, expect, timeout=10.0):
-        """Waits until every agent's latest goal equals ``expect``; returns the worst error."""
-        deadline = time.monotonic() + timeout
-        worst = float('inf')
-        while time.monotonic() < deadline:
-            if len(self.goals) == len(AGENTS):
-                worst = max(math.hypot(self.goals[i][0] - expect[i][0], self.goals[i][1] - expect[i][1])
-                            for i in range(len(AGENTS)))
-                if worst < 1e-9:
-                    return worst
-            time.sleep(0.05)
-        return worst
 
     def test_1_goals_are_equation_1(self):
         self.assertLess(self.wait_goals(equation_1(POSITIONS, SQUARE, 0.0)), 1e-9)
@@ -122,8 +94,37 @@ class FormationNodeTest(unittest.TestCase):
         self.assertIn('hexagon', self.set_formation(name='hexagon', positions=[]).message)
         self.assertIn('8', self.set_formation(name='', positions=[1.0]).message)
         # still running, still the square, unrotated
-        self.goals.clear()
+        self.fixture.clear()
         self.assertLess(self.wait_goals(before), 1e-9)
+
+    def test_6_status_follows_the_node(self):
+        """~status says what the node does: formation, rotation, shape, change count; it is
+        republished at once on a change; the node writes no parameters at run time."""
+        self.assertTrue(self.set_rotation(theta=0.0).success)
+        self.assertTrue(self.set_formation(name='square', positions=[]).success)
+        self.assertLess(self.wait_goals(equation_1(POSITIONS, SQUARE, 0.0)), 1e-9)
+        st = self.status.wait(lambda s: s.formation == 'square' and started(s), 20.0)
+        self.assertIsNotNone(st, 'no status with the square started')
+        self.assertEqual(list(st.agents), AGENTS)
+        self.assertEqual(positions(st), [list(map(float, p)) for p in SQUARE])
+        self.assertEqual(st.header.frame_id, 'world')
+        self.assertEqual((list(st.waiting), list(st.silent)), ([], []))
+        self.assertFalse(st.reached)           # the fixed poses are no square
+        self.assertTrue(math.isnan(st.reached_in))
+        self.assertGreater(st.shape_error, 0.5)
+        change = st.change
+        self.assertTrue(self.set_rotation(theta=0.7).success)
+        st = self.status.wait(lambda s: s.change == change + 1, 5.0)
+        self.assertIsNotNone(st, 'no status after set_rotation')
+        self.assertAlmostEqual(st.theta, 0.7)
+        self.assertEqual(st.formation, 'square')
+        self.assertTrue(self.set_formation(name='line', positions=[]).success)
+        st = self.status.wait(lambda s: s.change == change + 2, 5.0)
+        self.assertEqual((st.formation, positions(st)), ('line', [list(map(float, p)) for p in LINE]))
+        self.assertTrue(self.set_rotation(theta=0.0).success)
+        for key in ('started_at', 'reached_in'):
+            self.assertFalse(rospy.has_param('/formation_stabilization/' + key), key)
+        self.assertEqual(rospy.get_param('/formation_stabilization/formation'), 'square')  # the config's
 
 
 if __name__ == '__main__':

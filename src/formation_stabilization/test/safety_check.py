@@ -5,7 +5,6 @@ centres, from the simulator's own poses) and still reach their formation.
 Modes (~mode): ``switch`` waits for the config's formation, switches to ~switch_to and waits for
 that (head-on pair, eight-turtle swap); ``scenario`` waits for a series' PASS summary."""
 import itertools
-import json
 import math
 import threading
 import time
@@ -13,13 +12,14 @@ import unittest
 
 import rospy
 import rostest
-from std_msgs.msg import Float64, String
+from std_msgs.msg import Float64
 from turtlesim.msg import Pose
 
 from e2e_check import wait_formation
 from formation_stabilization.srv import SetFormation
+from formation_stabilization.status import StatusWatcher, wait_summary
 
-FS = '/formation_stabilization'
+FS = 'formation_stabilization'
 
 
 class Closest:
@@ -44,14 +44,13 @@ class Safety(unittest.TestCase):
     def test_safety_distance_kept_and_formation_reached(self):
         wall_limit = rospy.get_param('~wall_limit', 200.0)
         deadline = time.monotonic() + wall_limit
-        while not rospy.has_param(FS + '/agents'):
-            self.assertLess(time.monotonic(), deadline, 'no formation node parameters')
-            time.sleep(0.1)
-        closest = Closest(rospy.get_param(FS + '/agents'))
+        st = StatusWatcher(FS + '/status').wait(wall_timeout=wall_limit)
+        self.assertIsNotNone(st, 'no status of the formation node')
+        closest = Closest(st.agents)
         reported = []
         rospy.Subscriber('/safety_filter/closest_approach', Float64, lambda m: reported.append(m.data))
         if rospy.get_param('~mode') == 'switch':
-            wait_formation(self, rospy.get_param(FS + '/formation'), wall_limit)
+            wait_formation(self, st.formation, wall_limit)
             before = closest.closest[0]
             rospy.wait_for_service(FS + '/set_formation', timeout=30)
             r = rospy.ServiceProxy(FS + '/set_formation', SetFormation)(name=rospy.get_param('~switch_to'), positions=[])
@@ -64,16 +63,9 @@ class Safety(unittest.TestCase):
                                                              before, closest.closest[1]))
             self.assertLess(took, rospy.get_param('~bound'), 'the switch took too long')
         else:
-            events = []
-            rospy.Subscriber('/scenario/events', String, lambda m: events.append(json.loads(m.data)))
-            while True:
-                self.assertLess(time.monotonic(), deadline, 'no summary within the wall-clock limit; last event: %s'
-                                % (events[-1:] or None))
-                summary = [e for e in events if e['kind'] == 'summary']
-                if summary:
-                    self.assertTrue(summary[0]['ok'], summary[0]['what'])
-                    break
-                time.sleep(0.1)
+            summary, last = wait_summary(max(0.0, deadline - time.monotonic()))
+            self.assertIsNotNone(summary, 'no summary within the wall-clock limit; last event: %s' % last)
+            self.assertTrue(summary.ok, summary.what)
             rospy.loginfo('safety_check: series passed; closest approach %.3f m %s' % closest.closest)
         distance = rospy.get_param('~distance')
         self.assertIsNotNone(closest.closest[1], 'no two turtles\' poses seen')

@@ -1,17 +1,15 @@
 #!/usr/bin/env python3
 """rostest: with a large sparse graph (test/ring200.yaml, held as CSR by the node) the formation
 node's goals are equation (1) computed densely from the same configuration."""
-import math
 import os
-import time
 import unittest
 
 import numpy as np
 import rospy
 import rostest
 import yaml
-from geometry_msgs.msg import PoseStamped
 
+from fixed_poses import FixedPoses
 from formation_stabilization import algorithm
 
 CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'ring200.yaml')
@@ -28,25 +26,7 @@ class SparseNodeTest(unittest.TestCase):
         cls.h = cfg['h']
         n = len(cls.agents)
         cls.p = np.random.default_rng(3).uniform(1, 10, (n, 2))
-        cls.goals = {}
-        cls.subs = [rospy.Subscriber('/%s/goal' % name, PoseStamped, cls._on_goal, i)
-                    for i, name in enumerate(cls.agents)]
-        cls.pubs = [rospy.Publisher('/%s/robot_pose' % name, PoseStamped, queue_size=1) for name in cls.agents]
-        cls.timer = rospy.Timer(rospy.Duration(0.5), cls._publish)   # well inside ~stale_timeout (2 s)
-
-    @classmethod
-    def _on_goal(cls, msg, i):
-        cls.goals[i] = (msg.pose.position.x, msg.pose.position.y)
-
-    @classmethod
-    def _publish(cls, _event):
-        for i, pub in enumerate(cls.pubs):
-            m = PoseStamped()
-            m.header.stamp = rospy.Time.now()
-            m.header.frame_id = 'world'
-            m.pose.position.x, m.pose.position.y = cls.p[i]
-            m.pose.orientation.w = 1.0
-            pub.publish(m)
+        cls.fixture = FixedPoses(cls.agents, cls.p, period=0.5)   # well inside ~stale_timeout (2 s)
 
     def test_0_the_config_is_one_the_node_holds_sparse(self):
         n = len(self.agents)
@@ -59,16 +39,8 @@ class SparseNodeTest(unittest.TestCase):
         d = a.sum(axis=1)
         b = d[:, None] * self.z - a @ self.z
         expect = (1 - self.h) * self.p + (self.h / d)[:, None] * (a @ self.p + b)
-        deadline = time.monotonic() + 150.0
-        worst = float('inf')
-        while time.monotonic() < deadline:
-            if len(self.goals) == len(self.agents):
-                worst = max(math.hypot(self.goals[i][0] - expect[i][0], self.goals[i][1] - expect[i][1])
-                            for i in range(len(self.agents)))
-                if worst < 1e-9:
-                    break
-            time.sleep(0.1)
-        self.assertLess(worst, 1e-9, '%d of %d goals in' % (len(self.goals), len(self.agents)))
+        worst = self.fixture.wait_goals(expect, timeout=150.0)
+        self.assertLess(worst, 1e-9, '%d of %d goals in' % (len(self.fixture.goals), len(self.agents)))
 
 if __name__ == '__main__':
     rospy.init_node('formation_sparse_node_check')

@@ -16,25 +16,30 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
 
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
 (geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped).
-Publishes ~shape_error (std_msgs/Float64). Services ~set_formation, ~set_rotation.
-Sets ~started_at (ROS time of the first update with every agent's pose) and ~reached_in
-(seconds from then, or from the last formation change, to the formation held within tolerance).
+Publishes ~shape_error (std_msgs/Float64) at every update and ~status
+(formation_stabilization/FormationStatus, latched): at once when something changes (a formation
+or rotation asked for, the first update with every pose, the formation reached or left, agents
+going silent or coming back), otherwise once a second of ROS time. Services ~set_formation,
+~set_rotation. The parameters are the node's input only: it sets none at run time.
 """
 import math
 import sys
 import threading
-import time
 
 import numpy as np
 import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
+from formation_stabilization.msg import FormationStatus
+
 from formation_stabilization import algorithm, config
 from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
                                          SetRotationResponse)
 
 DIM = 2  # the node works in the plane; a pose's z is ignored
+HOLD = 1.0          # s under reached_tolerance for the formation to count as reached
+STATUS_PERIOD = 1.0  # s of ROS time between status messages when nothing changes
 
 
 class FormationNode:
@@ -52,13 +57,19 @@ class FormationNode:
         self._select(cfg.formation, cfg.formations[cfg.formation], cfg.theta)
         self.goal_pubs = [rospy.Publisher('%s/goal' % name, PoseStamped, queue_size=1) for name in cfg.agents]
         self.error_pub = rospy.Publisher('~shape_error', Float64, queue_size=1)
+        self.status_pub = rospy.Publisher('~status', FormationStatus, queue_size=5, latch=True)
+        self.change = 0                   # formation and rotation changes so far
+        self.error = float('nan')
+        self.waiting = list(cfg.agents)
+        self.silent = []
+        self.last_status = None           # ROS time of the last status message
         self.subs = [rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, i, queue_size=1)
                      for i, name in enumerate(cfg.agents)]
         rospy.Service('~set_formation', SetFormation, self._on_set_formation)
         rospy.Service('~set_rotation', SetRotation, self._on_set_rotation)
         self.last_tick = None
-        self.last_progress = 0.0
-        self.holding = False   # goals are being published (to log the stop once)
+        self.last_progress = None         # ROS time of the last progress line
+        self.publish_status(rospy.Time.now())
 
     # --- state changes (under the lock) ---------------------------------------------------
     def _select(self, name, z, theta):
@@ -67,9 +78,10 @@ class FormationNode:
         self.theta = theta
         self.r = algorithm.rotation_2d(theta)
         self.b = algorithm.b_matrix(self.a, z)
-        self.started = None               # ROS time the current formation was asked for
-        self.below_since = None
-        self.reached = False
+        self.started = None               # ROS time of this formation's first update with every pose
+        self.below_since = None           # ROS time the shape error last went under the tolerance
+        self.reached = False              # under the tolerance for HOLD s, now
+        self.reached_once = False         # logged 'reached in' for this formation
 
     def _on_pose(self, msg, i):
         p = msg.pose.position
@@ -111,7 +123,8 @@ class FormationNode:
             return SetFormationResponse(False, why)
         with self.lock:
             self._select(name, z, self.theta)
-        rospy.set_param('~formation', name)
+            self.change += 1
+        self.publish_status(rospy.Time.now())
         rospy.loginfo("formation set to '%s'" % name)
         return SetFormationResponse(True, "formation '%s' active" % name)
 
@@ -124,55 +137,89 @@ class FormationNode:
             return SetRotationResponse(False, why)
         with self.lock:
             self._select(self.formation_name, self.z, theta)
-        rospy.set_param('~theta', theta)
+            self.change += 1
+        self.publish_status(rospy.Time.now())
         rospy.loginfo('formation rotated to %.4f rad (%.1f deg)' % (theta, math.degrees(theta)))
         return SetRotationResponse(True, 'rotation %.6f rad active' % theta)
 
     # --- the periodic update ----------------------------------------------------------------
-    def tick(self):
+    def tick(self, event=None):
+        """One update: equation (1) on the latest poses, when every agent's pose is in and fresh."""
         now = rospy.Time.now()
         with self.lock:
-            if self.last_tick is not None and now < self.last_tick:
-                rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
-                              % (self.last_tick.to_sec(), now.to_sec()))
-                self.stamps = [None] * self.cfg.n
-                self.started = None
-            self.last_tick = now
-            missing = [self.cfg.agents[i] for i, s in enumerate(self.stamps) if s is None]
-            if missing:
-                rospy.loginfo_throttle(5.0, 'waiting for robot_pose from: %s' % ', '.join(missing))
-                return
-            stale = [(self.cfg.agents[i], (now - s).to_sec()) for i, s in enumerate(self.stamps)
-                     if (now - s).to_sec() > self.cfg.stale_timeout]
-            if stale:
-                if self.holding:
-                    rospy.logwarn('no robot_pose for more than %.1f s from: %s; goals stopped'
-                                  % (self.cfg.stale_timeout, ', '.join('%s (%.1f s)' % s for s in stale)))
-                    self.holding = False
-                rospy.logwarn_throttle(5.0, 'goals stopped: silent agents %s' % ', '.join(s[0] for s in stale))
-                return
-            self.holding = True
-            p = self.positions.copy()
-            goals = algorithm.update(p, self.a, self.b, self.cfg.h, self.r)
-            if self.cfg.workspace is not None:
-                goals = self._clamp(goals)
-            err = algorithm.shape_error(p, self.z, self.r)
-            if self.started is None:
-                self.started = now
-                rospy.set_param('~started_at', now.to_sec())   # for benchmarks and tests
-            self._track_reached(now, err)
-            name = self.formation_name
-        for i, pub in enumerate(self.goal_pubs):
-            msg = PoseStamped()
-            msg.header.stamp = now
-            msg.header.frame_id = self.cfg.frame_id
-            msg.pose.position.x, msg.pose.position.y = goals[i]
-            msg.pose.orientation.w = 1.0
-            pub.publish(msg)
-        self.error_pub.publish(Float64(err))
-        if time.monotonic() - self.last_progress >= 1.0:  # about once a second of wall time
-            self.last_progress = time.monotonic()
-            rospy.loginfo("formation '%s': shape error %.3f m at t=%.1f s" % (name, err, now.to_sec()))
+            changed = self._check_time(now)
+            waiting = [self.cfg.agents[i] for i, s in enumerate(self.stamps) if s is None]
+            silent = [(self.cfg.agents[i], (now - s).to_sec()) for i, s in enumerate(self.stamps)
+                      if s is not None and (now - s).to_sec() > self.cfg.stale_timeout]
+            changed |= self._track_agents(waiting, silent)
+            if waiting or silent:
+                goals = None
+            else:
+                p = self.positions.copy()
+                goals = algorithm.update(p, self.a, self.b, self.cfg.h, self.r)
+                if self.cfg.workspace is not None:
+                    goals = self._clamp(goals)
+                self.error = algorithm.shape_error(p, self.z, self.r)
+                if self.started is None:
+                    self.started = now
+                    changed = True
+                changed |= self._track_reached(now, self.error)
+                far = np.hypot(*(goals - p).T)
+        if goals is not None:
+            for i, pub in enumerate(self.goal_pubs):
+                msg = PoseStamped()
+                msg.header.stamp = now
+                msg.header.frame_id = self.cfg.frame_id
+                msg.pose.position.x, msg.pose.position.y = goals[i]
+                msg.pose.orientation.w = 1.0
+                pub.publish(msg)
+            self.error_pub.publish(Float64(self.error))
+            self._progress(now, far)
+        if changed or self.last_status is None or (now - self.last_status).to_sec() >= STATUS_PERIOD \
+                or now < self.last_status:
+            self.publish_status(now)
+
+    def _check_time(self, now):
+        """A simulator restart takes ROS time back: the poses from before it are forgotten."""
+        back = self.last_tick is not None and now < self.last_tick
+        if back:
+            rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
+                          % (self.last_tick.to_sec(), now.to_sec()))
+            self.stamps = [None] * self.cfg.n
+            self.started = None
+            self.below_since = None
+            self.reached = False
+        self.last_tick = now
+        return back
+
+    def _track_agents(self, waiting, silent):
+        """Logs agents that are awaited, fall silent or come back; True when the sets changed."""
+        names = [s[0] for s in silent]
+        changed = waiting != self.waiting or names != self.silent
+        if waiting:
+            rospy.loginfo_throttle(5.0, 'waiting for robot_pose from: %s' % ', '.join(waiting))
+        elif self.waiting:
+            rospy.loginfo('every robot_pose is in: goals start')
+        gone = [s for s in silent if s[0] not in self.silent]
+        if gone:
+            rospy.logwarn('no robot_pose for more than %.1f s from: %s; goals stopped'
+                          % (self.cfg.stale_timeout, ', '.join('%s (%.1f s)' % s for s in gone)))
+        elif names:
+            rospy.logwarn_throttle(5.0, 'goals stopped: silent agents %s' % ', '.join(names))
+        back = [a for a in self.silent if a not in names]
+        if back:
+            rospy.loginfo('robot_pose back from: %s%s' % (', '.join(back), '' if names else '; goals resume'))
+        self.waiting, self.silent = waiting, names
+        return changed
+
+    def _progress(self, now, far):
+        """A progress line about once a second of ROS time."""
+        if self.last_progress is not None and 0.0 <= (now - self.last_progress).to_sec() < 1.0:
+            return
+        self.last_progress = now
+        k = int(np.argmax(far))
+        rospy.loginfo("formation '%s': shape error %.3f m; farthest from its goal: %s, %.2f m"
+                      % (self.formation_name, self.error, self.cfg.agents[k], far[k]))
 
     def _clamp(self, goals):
         xmin, ymin, xmax, ymax = self.cfg.workspace
@@ -186,16 +233,51 @@ class FormationNode:
         return clamped
 
     def _track_reached(self, now, err):
+        """Reached: the shape error under the tolerance for HOLD s. True when that changed."""
         if err >= self.cfg.reached_tolerance:
             self.below_since = None
-            return
+            if self.reached:
+                self.reached = False
+                rospy.loginfo("formation '%s' left: shape error %.3f m" % (self.formation_name, err))
+                return True
+            return False
         if self.below_since is None:
             self.below_since = now
-        if not self.reached and (now - self.below_since).to_sec() >= 1.0:
-            self.reached = True
-            rospy.set_param('~reached_in', (self.below_since - self.started).to_sec())
-            rospy.loginfo("formation '%s' reached in %.1f s (shape error %.3f m)"
-                          % (self.formation_name, (self.below_since - self.started).to_sec(), err))
+        if self.reached or (now - self.below_since).to_sec() < HOLD:
+            return False
+        self.reached = True
+        took = (self.below_since - self.started).to_sec()
+        if not self.reached_once:
+            self.reached_once = True
+            rospy.loginfo("formation '%s' reached in %.1f s (shape error %.3f m)" % (self.formation_name, took, err))
+        else:
+            rospy.loginfo("formation '%s' held again (shape error %.3f m)" % (self.formation_name, err))
+        return True
+
+    def publish_status(self, now):
+        """The latched ~status: the node's state as a message (see FormationStatus.msg)."""
+        with self.lock:
+            st = FormationStatus()
+            st.header.stamp = now
+            st.header.frame_id = self.cfg.frame_id
+            st.formation = self.formation_name
+            st.theta = self.theta
+            st.positions = [float(v) for v in np.asarray(self.z, float).ravel()]
+            st.agents = list(self.cfg.agents)
+            st.shape_error = self.error if self.started is not None else float('nan')
+            if self.started is not None:
+                st.started = self.started
+            st.reached = self.reached
+            if self.reached:
+                st.reached_at = self.below_since
+                st.reached_in = (self.below_since - self.started).to_sec()
+            else:
+                st.reached_in = float('nan')
+            st.change = self.change
+            st.waiting = list(self.waiting)
+            st.silent = list(self.silent)
+            self.last_status = now
+        self.status_pub.publish(st)
 
 
 def read_config():
@@ -226,12 +308,7 @@ def main():
     node = FormationNode(cfg)
     rospy.loginfo('adjacency: %d edges, %s' % (algorithm.edge_count(node.a), 'sparse (CSR)'
                                               if algorithm.is_sparse(node.a) else 'dense'))
-    rate = rospy.Rate(cfg.rate)
-    while not rospy.is_shutdown():
-        node.tick()
-        try:
-            rate.sleep()
-        except rospy.ROSTimeMovedBackwardsException:
-            continue
-        except rospy.ROSInterruptException:
-            break
+    # reset=True: a simulator restart takes ROS time back; the timer then starts afresh (and
+    # tick() forgets the poses from before it) instead of stopping.
+    rospy.Timer(rospy.Duration(1.0 / cfg.rate), node.tick, reset=True)
+    rospy.spin()

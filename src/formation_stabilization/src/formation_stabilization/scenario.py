@@ -1,37 +1,42 @@
 """The scenario node: carries out one of the report's test series step by step on a running
-system, publishes each step on /scenario/events and ends with a pass/fail summary.
+system, publishes each step on ~events and ends with a pass/fail summary.
 
 Private parameters:
     ~series         1, 2 or 3 (required): see formation_stabilization.series.SERIES
-    ~hold           seconds (ROS time) the shape error must stay under tolerance (1.0)
     ~step_timeout   seconds (ROS time) a step may take before the series fails (240.0)
     ~drive_distance metres the top-left turtle is driven away in series 2 (3.0)
     ~drive_speed    m/s of that drive (0.5)
-    ~rotation       radians of series 3's rotation (pi/2, counter-clockwise)
     ~params_out     path (optional): the formation node's parameters are written there as YAML
                     at the start, beside a recorded bag, so a replay can configure a node as
                     the recording was
-The formation node's parameters (/formation_stabilization/...) give the agents, formations and
-tolerance. Events are std_msgs/String holding JSON: {"series", "step", "kind": start|done|summary,
-"what", "t", ...}; the summary has "ok". The result is also left in ~result ("pass"/"fail").
+
+Names (relative, so remappable): the formation node's `formation_stabilization/status`
+(FormationStatus: the agents, the active formation and whether it is reached) and its
+`set_formation`/`set_rotation` services; in series 2 `<agent>/robot_pose`, `<agent>/cmd_vel` and
+`<agent>/first_turn_then_move/set_enabled` of the driven turtle. Publishes ~events
+(formation_stabilization/ScenarioEvent, latched) and exits 0 on pass, 1 on fail.
 """
-import json
 import math
 import sys
+import threading
 import time
 
 import numpy as np
 import rospy
 import yaml
 from geometry_msgs.msg import PoseStamped, Twist
-from std_msgs.msg import Float64, String
 from std_srvs.srv import SetBool
 
+from first_turn_then_move.control import STOP, FirstTurnThenMove, quaternion_yaw
 from formation_stabilization import algorithm
+from formation_stabilization.msg import FormationStatus, ScenarioEvent
 from formation_stabilization.series import SERIES, drive_away_target, top_left_slot
 from formation_stabilization.srv import SetFormation, SetRotation
 
-FS = '/formation_stabilization'
+FS = 'formation_stabilization'   # the formation node, relative to the scenario's namespace
+HOLD = 1.0                       # s: as the formation node's 'reached' (node.HOLD)
+DRIVE_RATE = 20.0                # Hz of the joystick-like drive in series 2
+KINDS = {'start': ScenarioEvent.START, 'done': ScenarioEvent.DONE, 'summary': ScenarioEvent.SUMMARY}
 
 
 class StepFailed(Exception):
@@ -41,142 +46,169 @@ class StepFailed(Exception):
 class Scenario:
     def __init__(self, series):
         self.series = series
-        self.hold = float(rospy.get_param('~hold', 1.0))
         self.step_timeout = float(rospy.get_param('~step_timeout', 240.0))
         self.drive_distance = float(rospy.get_param('~drive_distance', 3.0))
         self.drive_speed = float(rospy.get_param('~drive_speed', 0.5))
-        self.rotation = float(rospy.get_param('~rotation', math.pi / 2))
-        self.agents = rospy.get_param(FS + '/agents')
-        self.formations = {k: np.array(v, float) for k, v in rospy.get_param(FS + '/formations').items()}
-        self.tolerance = float(rospy.get_param(FS + '/reached_tolerance', 0.1))
-        self.theta = float(rospy.get_param(FS + '/theta', 0.0))
-        self.error = None
-        self.positions = {}
-        self.headings = {}
+        self.cond = threading.Condition()
+        self.status = None
+        self.poses = {}                  # agent -> (x, y, yaw)
         self.step = 0
         self.results = []
-        self.events = rospy.Publisher('/scenario/events', String, queue_size=10, latch=True)
-        rospy.Subscriber(FS + '/shape_error', Float64, self._on_error, queue_size=1)
-        for name in self.agents:
-            rospy.Subscriber('/%s/robot_pose' % name, PoseStamped, self._on_pose, name, queue_size=1)
+        self.events = rospy.Publisher('~events', ScenarioEvent, queue_size=10, latch=True)
+        rospy.Subscriber(FS + '/status', FormationStatus, self._on_status, queue_size=5)
         rospy.wait_for_service(FS + '/set_formation', timeout=60)
         self.set_formation = rospy.ServiceProxy(FS + '/set_formation', SetFormation)
         self.set_rotation = rospy.ServiceProxy(FS + '/set_rotation', SetRotation)
+        self.wait_for(lambda st: True, 'the formation node\'s status', timeout=60)
+        self.agents = list(self.status.agents)
+        for name in self.agents:
+            rospy.Subscriber(name + '/robot_pose', PoseStamped, self._on_pose, name, queue_size=1)
 
-    def _on_error(self, msg):
-        self.error = msg.data
+    def _on_status(self, msg):
+        with self.cond:
+            self.status = msg
+            self.cond.notify_all()
 
     def _on_pose(self, msg, name):
         q = msg.pose.orientation
-        self.positions[name] = np.array([msg.pose.position.x, msg.pose.position.y])
-        self.headings[name] = 2.0 * math.atan2(q.z, q.w)
+        with self.cond:
+            self.poses[name] = (msg.pose.position.x, msg.pose.position.y,
+                                quaternion_yaw(q.x, q.y, q.z, q.w) or 0.0)
+            self.cond.notify_all()
 
     # --- events and waiting -----------------------------------------------------------------
-    def emit(self, kind, what, **extra):
-        ev = dict(series=self.series, step=self.step, kind=kind, what=what, t=round(rospy.get_time(), 3), **extra)
-        self.events.publish(String(json.dumps(ev, sort_keys=True)))
-        log = rospy.loginfo if kind != 'summary' or ev.get('ok') else rospy.logerr
-        log('series %d step %d %s: %s%s' % (self.series, self.step, kind, what,
-                                             ''.join(' %s=%s' % kv for kv in sorted(extra.items()))))
+    def emit(self, kind, what, ok=True, duration=0.0, agent='', service='', request=None, detail=''):
+        ev = ScenarioEvent(series=self.series, step=self.step, kind=KINDS[kind], what=what, ok=ok,
+                           duration=duration, agent=agent, service=service,
+                           request=yaml.safe_dump(request, default_flow_style=True).strip() if request else '',
+                           detail=detail)
+        ev.header.stamp = rospy.Time.now()
+        self.events.publish(ev)
+        log = rospy.loginfo if kind != 'summary' or ok else rospy.logerr
+        log('series %d step %d %s: %s%s' % (self.series, self.step, kind, what, (' (%s)' % detail) if detail else ''))
 
-    def sleep(self, seconds):
-        """ROS-time sleep that gives up when the node shuts down."""
-        end = rospy.get_time() + seconds
-        while not rospy.is_shutdown() and rospy.get_time() < end:
-            time.sleep(0.002)
+    def wait_for(self, ready, what, timeout=None):
+        """Waits (on the status and pose callbacks, no polling) until ready(status) holds;
+        StepFailed after ``timeout`` s of ROS time (step_timeout by default)."""
+        timeout = self.step_timeout if timeout is None else timeout
+        t0 = rospy.get_time()
+        with self.cond:
+            while not rospy.is_shutdown():
+                if self.status is not None and ready(self.status):
+                    return self.status
+                if rospy.get_time() - t0 > timeout:
+                    st = self.status
+                    raise StepFailed('%s not within %.0f s (shape error %s)'
+                                     % (what, timeout, None if st is None else round(st.shape_error, 4)))
+                self.cond.wait(0.5)   # woken by every status; the timeout only re-checks shutdown
+        raise StepFailed('shut down while waiting for ' + what)
 
-    def wait_reached(self, what):
-        """Waits until the shape error stays under tolerance for ~hold seconds (ROS time)."""
+    def wait_reached(self, what, formation, change=None, since=None):
+        """One step: waits until the formation node reports ``formation`` reached — after the
+        change counter reaches ``change`` (a switch asked for) or, with ``since`` (ROS time), a
+        reached period that began after it (the formation was disturbed). Returns the seconds
+        it took."""
         self.step += 1
         self.emit('start', 'wait until ' + what)
         t0 = rospy.get_time()
-        self.error = None
-        below = None
-        while not rospy.is_shutdown():
-            now = rospy.get_time()
-            if now - t0 > self.step_timeout:
-                raise StepFailed('%s not reached within %.0f s (shape error %s)' % (what, self.step_timeout, self.error))
-            if self.error is not None and self.error < self.tolerance:
-                below = below if below is not None else now
-                if now - below >= self.hold:
-                    took = below - t0
-                    self.emit('done', what, took=round(took, 2), shape_error=round(self.error, 4))
-                    self.results.append((what, took))
-                    return took
-            else:
-                below = None
-            time.sleep(0.002)
-        raise StepFailed('shut down while waiting for ' + what)
+
+        def ready(st):
+            if not st.reached or st.formation != formation or (change is not None and st.change < change):
+                return False
+            return since is None or st.reached_at.to_sec() >= since
+
+        st = self.wait_for(ready, what)
+        took = st.reached_in if since is None else st.reached_at.to_sec() - t0
+        took = max(0.0, took)
+        self.emit('done', what, duration=round(took, 2), detail='shape error %.4f m' % st.shape_error)
+        self.results.append((what, took))
+        return took
 
     def call(self, what, fn, **req):
         """Calls a service as one step; the event carries the request, so that a replay can
         re-enact it on a live formation node."""
         self.step += 1
-        self.emit('start', what, action=dict(service=fn.resolved_name, request=req))
+        self.emit('start', what, service=fn.resolved_name, request=req)
         r = fn(**req)
         if not r.success:
             raise StepFailed('%s refused: %s' % (what, r.message))
-        self.emit('done', what)
+        self.emit('done', what, service=fn.resolved_name, request=req)
 
     # --- the series ---------------------------------------------------------------------------
     def run(self):
-        first = SERIES[self.series][1]
-        rospy.loginfo('series %d: %s' % (self.series, SERIES[self.series][0]))
-        self.wait_reached('%s formation' % first)
+        series = SERIES[self.series]
+        rospy.loginfo('series %d: %s' % (self.series, series.description))
+        self.wait_reached('%s formation' % series.first, series.first)
+        change = self.status.change
         if self.series == 1:
-            self.call('switch to the line formation', self.set_formation, name='line', positions=[])
-            self.wait_reached('line formation')
+            self.call('switch to the %s formation' % series.final, self.set_formation, name=series.final,
+                      positions=[])
+            self.wait_reached('%s formation' % series.final, series.final, change=change + 1)
         elif self.series == 2:
             self.drive_away()
         elif self.series == 3:
-            self.call('rotate the formation %.0f degrees counter-clockwise' % math.degrees(self.rotation),
-                      self.set_rotation, theta=self.theta + self.rotation)
-            self.wait_reached('rotated line formation')
+            self.call('rotate the formation %.0f degrees counter-clockwise' % math.degrees(series.rotation),
+                      self.set_rotation, theta=series.final_theta(self.status.theta))
+            self.wait_reached('rotated %s formation' % series.final, series.final, change=change + 1)
+
+    def position(self, name):
+        with self.cond:
+            return np.array(self.poses[name][:2])
 
     def drive_away(self):
-        z = self.formations['square']
-        name = self.agents[top_left_slot(z, algorithm.rotation_2d(self.theta))]
-        enable = rospy.ServiceProxy('/%s/first_turn_then_move/set_enabled' % name, SetBool)
+        st = self.status
+        z = np.array(st.positions, float).reshape(len(self.agents), -1)
+        name = self.agents[top_left_slot(z, algorithm.rotation_2d(st.theta))]
+        enable = rospy.ServiceProxy(name + '/first_turn_then_move/set_enabled', SetBool)
         enable.wait_for_service(timeout=30)
-        cmd = rospy.Publisher('/%s/cmd_vel' % name, Twist, queue_size=1)
-        centroid = np.mean([self.positions[a] for a in self.agents], axis=0)
-        start = self.positions[name].copy()
+        cmd = rospy.Publisher(name + '/cmd_vel', Twist, queue_size=1)
+        self.wait_for(lambda _: all(a in self.poses for a in self.agents), 'every robot_pose', timeout=30)
+        centroid = np.mean([self.position(a) for a in self.agents], axis=0)
+        start = self.position(name)
         target = drive_away_target(start, centroid, self.drive_distance)
         self.call('pause the controller of %s (top-left slot)' % name, enable, data=False)
         self.step += 1
         self.emit('start', 'drive %s away to (%.2f, %.2f)' % (name, target[0], target[1]), agent=name)
+        driven_at = rospy.get_time()
         self._drive_to(cmd, name, target)
-        moved = float(np.hypot(*(self.positions[name] - start)))
-        self.emit('done', 'drove %s %.2f m away' % (name, moved), agent=name, moved=round(moved, 3))
+        moved = float(np.hypot(*(self.position(name) - start)))
+        self.emit('done', 'drove %s %.2f m away' % (name, moved), agent=name, detail='moved %.3f m' % moved)
         if moved < 0.5 * self.drive_distance:
             raise StepFailed('%s moved only %.2f m' % (name, moved))
-        parked = self.positions[name].copy()
-        self.wait_reached('square kept around the driven %s' % name)
-        drift = float(np.hypot(*(self.positions[name] - parked)))
+        parked = self.position(name)
+        self.wait_reached('square kept around the driven %s' % name, 'square', since=driven_at)
+        drift = float(np.hypot(*(self.position(name) - parked)))
         if drift > 0.05:
             raise StepFailed('%s drifted %.3f m while its controller was paused' % (name, drift))
         self.call('release %s' % name, enable, data=True)
-        self.wait_reached('square held by all four after the release')
+        released = rospy.get_time()
+        self.step += 1
+        what = 'square held by all four after the release'
+        self.emit('start', 'wait until ' + what)
+        st = self.wait_for(lambda s: s.reached and s.formation == 'square' and s.header.stamp.to_sec() >= released + HOLD,
+                           what)
+        self.emit('done', what, duration=round(st.header.stamp.to_sec() - released, 2),
+                  detail='shape error %.4f m' % st.shape_error)
+        self.results.append((what, st.header.stamp.to_sec() - released))
 
     def _drive_to(self, cmd, name, target):
-        """Like a person with a joystick: turn toward the target, then drive straight to it."""
+        """Like a person with a joystick: the controller's own turn-then-drive law
+        (first_turn_then_move.control), capped at drive_speed, published at DRIVE_RATE."""
+        law = FirstTurnThenMove(max_linear=self.drive_speed, goal_tolerance=0.05)
         t0 = rospy.get_time()
+        rate = rospy.Rate(DRIVE_RATE)
         while not rospy.is_shutdown():
             if rospy.get_time() - t0 > self.step_timeout:
                 raise StepFailed('driving %s timed out' % name)
-            p, yaw = self.positions[name], self.headings[name]
-            d = target - p
-            dist = float(np.hypot(*d))
-            err = math.atan2(math.sin(math.atan2(d[1], d[0]) - yaw), math.cos(math.atan2(d[1], d[0]) - yaw))
+            with self.cond:
+                x, y, yaw = self.poses[name]
+            v, w = law.step(x, y, yaw, target[0], target[1])
             tw = Twist()
-            if dist < 0.05:
-                cmd.publish(tw)
-                return
-            tw.angular.z = max(-1.5, min(1.5, 3.0 * err))
-            if abs(err) < 0.1:
-                tw.linear.x = min(self.drive_speed, dist)
+            tw.linear.x, tw.angular.z = v, w
             cmd.publish(tw)
-            self.sleep(0.05)
+            if law.mode == STOP:
+                return
+            rate.sleep()
 
 
 def main():
@@ -186,14 +218,17 @@ def main():
     if series not in SERIES:
         rospy.logfatal('scenario: ~series must be one of %s, got %r' % (sorted(SERIES), series))
         sys.exit(2)
-    while not rospy.is_shutdown() and rospy.get_time() == 0.0:  # simulated time not started yet
-        time.sleep(0.05)
-    sc = Scenario(series)
+    try:
+        sc = Scenario(series)
+    except (StepFailed, rospy.ROSException) as e:
+        rospy.logfatal('scenario: no formation node to drive: %s' % e)
+        sys.exit(1)
     out = rospy.get_param('~params_out', '')
     if out:
         with open(out, 'w') as f:
             yaml.safe_dump(rospy.get_param(FS), f, default_flow_style=None)
     ok, why = True, 'all steps done'
+    start = rospy.get_time()
     try:
         sc.run()
     except (StepFailed, rospy.ROSException, rospy.ServiceException) as e:
@@ -201,8 +236,7 @@ def main():
     if rospy.is_shutdown():
         return
     sc.step += 1
-    sc.emit('summary', ('PASS: ' if ok else 'FAIL: ') + why, ok=ok,
-            steps=[dict(what=w, took=round(t, 2)) for w, t in sc.results])
-    rospy.set_param('~result', 'pass' if ok else 'fail')
-    time.sleep(1.0)  # let the recorder take the summary before roslaunch stops
+    sc.emit('summary', ('PASS: ' if ok else 'FAIL: ') + why, ok=ok, duration=round(rospy.get_time() - start, 2),
+            detail='; '.join('%s: %.2f s' % r for r in sc.results))
+    time.sleep(1.0)  # wall time: let the recorder take the summary before roslaunch stops
     sys.exit(0 if ok else 1)

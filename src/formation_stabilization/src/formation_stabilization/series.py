@@ -1,15 +1,27 @@
 """The report's three test series (section 4.4) as data and small geometric helpers, ROS-free."""
 import math
+from collections import namedtuple
 
 import numpy as np
 
 from formation_stabilization.launching import WORLD
 
-# series -> (description, first formation). The steps themselves are in scenario.py.
+
+
+class Series(namedtuple('Series', 'description first final rotation')):
+    """One test series of the report: the formation it starts in, the one it must end in, and
+    the rotation (rad, counter-clockwise) it adds on the way. The steps are in scenario.py."""
+
+    def final_theta(self, theta):
+        """The rotation the series ends in, from the configured one."""
+        return theta + self.rotation
+
+
 SERIES = {
-    1: ('square, then line', 'square'),
-    2: ('square, then the top-left turtle is driven away and the rest keep the formation', 'square'),
-    3: ('line, then rotated 90 degrees counter-clockwise', 'line'),
+    1: Series('square, then line', 'square', 'line', 0.0),
+    2: Series('square, then the top-left turtle is driven away and the rest keep the formation',
+              'square', 'square', 0.0),
+    3: Series('line, then rotated 90 degrees counter-clockwise', 'line', 'line', math.pi / 2),
 }
 
 
