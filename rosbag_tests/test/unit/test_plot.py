@@ -293,7 +293,7 @@ def test_step_labels_of_formations_ending_together_do_not_overlap(tmp_path):
         tracks['turtle%d' % i] = [(k * DT, start[0] + (corner[0] - start[0]) * min(k / 300, 1),
                                    start[1] + (corner[1] - start[1]) * min(k / 300, 1), 0.0, 0.5)
                                   for k in range(600)]
-    events = [(t, dict(series=2, step=s, kind='done', what='square', shape_error=0.01))
+    events = [(t, dict(series=2, step=s, kind='done', what='square', detail='shape error 0.0100 m'))
               for s, t in ((1, 5.0), (2, 6.0), (3, 7.0))]
     bag = write_bag(tmp_path / 'l.bag', tracks, events)
     fig = plot_bag.figure(str(bag))
