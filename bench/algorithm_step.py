@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from formation_stabilization import algorithm as alg
+from headless_turtlesim.kinematics import WORLD
 
 
 # --- the report's implementation (its section 4.2), as printed ---------------------------------
@@ -132,7 +133,7 @@ def timed(calls, repeats, target=0.02):
 def one_case(graph, k, adjacency, repeats, rng):
     dense = adjacency.toarray()
     z = rng.uniform(-k ** 0.5, k ** 0.5, (k, 2))          # a formation of about 1 m spacing
-    p = rng.uniform(0, 11.088889, (k, 2))
+    p = rng.uniform(0, WORLD, (k, 2))
     r = alg.rotation_2d(THETA)
     report_setup(dense, 2)
     b = alg.b_matrix(adjacency, z)

@@ -14,6 +14,7 @@ import numpy as np
 import yaml
 
 from formation_stabilization import algorithm as alg, config
+from headless_turtlesim.kinematics import WORLD
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT = os.path.join(HERE, '..', 'src', 'formation_stabilization', 'config', 'default.yaml')
@@ -50,7 +51,7 @@ def main():
             for h in (cfg.h, h_best):
                 steps = []
                 for _ in range(args.starts):
-                    _, k = alg.iterate(rng.uniform(0, 11.088889, (cfg.n, 2)), a, z, h, tol=1e-6)
+                    _, k = alg.iterate(rng.uniform(0, WORLD, (cfg.n, 2)), a, z, h, tol=1e-6)
                     steps.append(k)
                 rows.append({'graph': gname, 'formation': fname, 'h': h, 'contraction': alg.contraction(a, h),
                              'iterations_median': float(np.median(steps)), 'iterations_max': int(max(steps))})

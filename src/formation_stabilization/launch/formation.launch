@@ -1,16 +1,16 @@
 <launch>
   <!-- The whole system of the report: simulator, one pose_conv and first_turn_then_move per
-       agent of the config, and the formation_stabilization node. square.launch and line.launch
-       include this file; see the README for the args. -->
+       agent of the config, and the formation_stabilization node. square.launch, line.launch and
+       series.launch (launch/series{1,2,3}.launch) include it; see the README for the args. -->
   <arg name="formation" default="square"/>   <!-- active formation of the default config -->
   <arg name="default_config" value="$(find formation_stabilization)/config/default.yaml"/>
   <arg name="config" default="$(arg default_config)"/>
   <arg name="seed" default="0"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="record" default="false"/>
-  <arg name="bag" default="$(env HOME)/.ros/formation.bag"/>
+  <arg name="bag" default="$(env HOME)/.ros/$(arg formation).bag"/>
   <arg name="sim" default="headless"/>      <!-- headless | turtlesim (the real one, where installed) -->
-  <arg name="snapshot_path" default="$(env HOME)/.ros/formation.png"/>
+  <arg name="snapshot_path" default="$(env HOME)/.ros/$(arg formation).png"/>
   <arg name="respawn" default="false"/>
   <arg name="lossy" default="false"/>        <!-- drop and delay robot poses (lossy_relay) -->
   <arg name="drop" default="0.2"/>
@@ -34,7 +34,8 @@
 
   <node pkg="formation_stabilization" type="formation_stabilization_node" name="formation_stabilization"
         output="screen" respawn="$(arg respawn)" required="$(arg required)">
-    <!-- turtlesim's world; a config that sets its own workspace overrides it -->
+    <!-- turtlesim's world (headless_turtlesim.kinematics.WORLD; a launch file needs the literal);
+         a config that sets its own workspace overrides it -->
     <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
@@ -44,13 +45,12 @@
        pair safety_distance apart and clear of the walls, and publishes cmd_vel. -->
   <node if="$(arg safety)" pkg="formation_stabilization" type="safety_filter" name="safety_filter"
         output="screen" respawn="$(arg respawn)" required="$(arg required)">
-    <!-- in a sub-namespace: the config's own rate and other keys are the formation node's -->
-    <rosparam command="load" file="$(arg config)" ns="formation_config"/>
+    <!-- the agents come from the formation node's ~status -->
     <param name="safety_distance" value="$(arg safety_distance)"/>
   </node>
 
+  <!-- the agents come from the formation node's ~status -->
   <node pkg="formation_stabilization" type="spawn_agents" name="spawn_agents" output="screen" required="true">
-    <rosparam command="load" file="$(arg config)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
 

@@ -14,6 +14,7 @@ from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Log
 
 from formation_stabilization import algorithm
+from headless_turtlesim.kinematics import WORLD
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 A = (np.ones((4, 4)) - np.eye(4)) / 3
@@ -123,7 +124,7 @@ class Faults(unittest.TestCase):
         self.change(positions=[[0.2, 0.2], [0.3, 0.4], [0.5, 0.3], [0.4, 0.2]])
         expect = self.expect()
         self.assertTrue((expect < 0).any(), 'the test positions should push a goal out')
-        self.assertLess(self.wait_goals(expect.clip(0.0, 11.088889)), 1e-9)
+        self.assertLess(self.wait_goals(expect.clip(0.0, WORLD)), 1e-9)
         self.assertTrue(self.wait_log('outside the workspace', 'clamped'))
 
     def test_4_silent_agent_stops_goals_and_is_named(self):

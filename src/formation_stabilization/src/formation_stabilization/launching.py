@@ -7,7 +7,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-WORLD = 11.088889  # turtlesim's world: 500 px at 45 px/m (float32 of 499/45)
+from headless_turtlesim.kinematics import WORLD
 
 
 def spawn_poses(n, seed, world=WORLD, margin=1.0, min_separation=1.0, tries=10000):

@@ -201,11 +201,20 @@ class FormationNode:
         elif self.waiting:
             rospy.loginfo('every robot_pose is in: goals start')
         gone = [s for s in silent if s[0] not in self.silent]
-        if gone:
+        # An agent whose robot_pose publisher has left was stopped (a shutdown, or a crash that
+        # roslaunch reports itself): worth an INFO. Silence on a live connection is a fault.
+        left = [s for s in gone if self.subs[self.cfg.agents.index(s[0])].get_num_connections() == 0]
+        stalled = [s for s in gone if s not in left]
+        if left:
+            rospy.loginfo('robot_pose publisher gone (node stopped) for: %s; goals stopped'
+                          % ', '.join(s[0] for s in left))
+        if stalled:
             rospy.logwarn('no robot_pose for more than %.1f s from: %s; goals stopped'
-                          % (self.cfg.stale_timeout, ', '.join('%s (%.1f s)' % s for s in gone)))
-        elif names:
-            rospy.logwarn_throttle(5.0, 'goals stopped: silent agents %s' % ', '.join(names))
+                          % (self.cfg.stale_timeout, ', '.join('%s (%.1f s)' % s for s in stalled)))
+        elif names and not gone:
+            live = [a for a in names if self.subs[self.cfg.agents.index(a)].get_num_connections() > 0]
+            if live:
+                rospy.logwarn_throttle(5.0, 'goals stopped: silent agents %s' % ', '.join(live))
         back = [a for a in self.silent if a not in names]
         if back:
             rospy.loginfo('robot_pose back from: %s%s' % (', '.join(back), '' if names else '; goals resume'))

@@ -7,11 +7,9 @@ Private parameters:
     ~max_delay  largest lag, seconds of ROS time (0.3)
     ~seed       random seed (0), mixed with the node's namespace so that agents differ
 """
-import heapq
-import itertools
+import collections
 import sys
 import threading
-import time
 import zlib
 
 import rospy
@@ -29,24 +27,34 @@ def main():
     except (TypeError, ValueError) as e:
         rospy.logfatal('lossy_relay: bad parameter: %s' % e)
         sys.exit(1)
-    queue, lock, order = [], threading.Lock(), itertools.count()
+    # The link delivers in order (release times never decrease), so the queue's head is always
+    # the next message due: one thread sleeps (ROS time, woken by the clock) until it is.
+    queue, cond = collections.deque(), threading.Condition()
     pub = rospy.Publisher('out', PoseStamped, queue_size=10)
 
     def on_msg(msg):
-        with lock:
+        with cond:
             release = link.admit(rospy.get_time())
             if release is not None:
-                heapq.heappush(queue, (release, next(order), msg))
+                queue.append((release, msg))
+                cond.notify()
     rospy.Subscriber('in', PoseStamped, on_msg, queue_size=10)
     rospy.loginfo('lossy_relay: %s -> %s, drop %.0f %%, lag up to %.3f s' % (
         rospy.resolve_name('in'), rospy.resolve_name('out'), 100 * link.drop, link.max_delay))
     while not rospy.is_shutdown():
-        now = rospy.get_time()
-        due = []
-        with lock:
-            while queue and queue[0][0] <= now:
-                due.append(heapq.heappop(queue)[2])
-        for msg in due:
-            pub.publish(msg)
-        time.sleep(0.001)   # wall time: ROS time may run many times faster
+        with cond:
+            while not queue and not rospy.is_shutdown():
+                cond.wait(1.0)          # woken by the next message; the 1 s only re-checks shutdown
+            if not queue:
+                break
+            release, msg = queue[0]
+        try:
+            rospy.sleep(release - rospy.get_time())
+        except rospy.ROSTimeMovedBackwardsException:
+            pass                        # a simulator restart: deliver what is queued now
+        except rospy.ROSInterruptException:
+            break
+        with cond:
+            queue.popleft()
+        pub.publish(msg)
     rospy.loginfo('lossy_relay: dropped %d of %d' % (link.dropped, link.sent))

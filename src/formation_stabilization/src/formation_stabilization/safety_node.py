@@ -7,8 +7,8 @@ files put it between first_turn_then_move (remapped to publish cmd_vel_wanted) a
 when ``safety:=true``.
 
 Private parameters (defaults):
-    ~agents           list of agent names (required; when unset, ~formation_config/agents: the
-                      launch files load the formation config there)
+    ~agents           list of agent names (default: those of the formation node's latched
+                      ~status, waited for 60 s)
     ~safety_distance  m between two robots' centres that is never crossed (0.5)
     ~look_ahead       m, the point ahead of each robot the barriers act on (0.1)
     ~gamma            1/s, barrier gain; gamma / ~rate <= 1 (5.0)
@@ -43,7 +43,8 @@ from std_msgs.msg import Float64, String
 
 from first_turn_then_move.control import quaternion_yaw
 from formation_stabilization import safety
-from formation_stabilization.launching import WORLD
+from formation_stabilization.status import configured_agents
+from headless_turtlesim.kinematics import WORLD
 
 LOG_PERIOD = 5.0
 
@@ -163,7 +164,7 @@ class SafetyFilterNode:
 def read_params():
     """The node's private parameters, checked; logfatal naming each bad one, then exit 1."""
     problems = []
-    agents = rospy.get_param('~agents', rospy.get_param('~formation_config/agents', None))
+    agents = configured_agents()
     if not isinstance(agents, list) or not agents or not all(isinstance(a, str) and a for a in agents) \
             or len(set(agents)) != len(agents):
         problems.append(('agents', 'must be a non-empty list of distinct names, got %r' % (agents,)))
@@ -199,12 +200,6 @@ def main():
     rospy.on_shutdown(node.stop)
     rospy.loginfo('safety_filter: %d agents, safety distance %.2f m (look-ahead %.2f m, walls %.2f m), %.0f Hz'
                   % (len(agents), filt.safety_distance, filt.look_ahead, filt.wall_margin, opts['rate']))
-    rate = rospy.Rate(opts['rate'])
-    while not rospy.is_shutdown():
-        node.tick()
-        try:
-            rate.sleep()
-        except rospy.ROSTimeMovedBackwardsException:
-            continue
-        except rospy.ROSInterruptException:
-            break
+    # reset=True: a simulator restart takes ROS time back; the timer starts afresh
+    rospy.Timer(rospy.Duration(1.0 / opts['rate']), lambda _event: node.tick(), reset=True)
+    rospy.spin()

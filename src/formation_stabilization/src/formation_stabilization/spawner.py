@@ -4,7 +4,9 @@ and puts them back if the simulator restarts.
 It works with any turtlesim-compatible simulator (headless_turtlesim or the real turtlesim): it
 moves turtlesim's default ``turtle1`` where agent turtle1 belongs (or removes it when no agent
 has that name) and calls ``spawn`` for every other agent. It then watches the
-agents' poses: when one agent's has not arrived for ``~restart_after`` wall seconds while the simulator
+agents' robot_pose (pose_conv's output, not the simulator's own pose topic: under simulated time
+the simulator publishes every step synchronously, and each subscriber of its pose topics slows
+every step): when one agent's has not arrived for ``~restart_after`` wall seconds while the simulator
 offers ``spawn`` again (a respawned simulator has none of them but turtle1), it spawns them
 again where they last were; when agent turtle1 reports turtlesim's default pose (the centre,
 heading 0: a respawned simulator's own turtle1), it moves it back where it last was. A spawn
@@ -12,11 +14,12 @@ that fails (a name the simulator refuses, say) is fatal:
 with required="true" in the launch file the whole launch stops with the reason.
 
 Private parameters:
-    ~agents          list of names (required; the launch files pass the formation config's)
+    ~agents          list of names (default: those of the formation node's latched ~status)
     ~seed            int, random seed of the spawn poses (0)
     ~margin          float, distance kept from the walls, m (1.0)
     ~min_separation  float, minimum distance between two spawned turtles, m (1.0)
-    ~timeout         float, wall seconds to wait for the simulator's services (30.0)
+    ~service_timeout float, wall seconds to wait for the simulator's services and the formation
+                     node's status (30.0)
     ~restart_after   float, wall seconds without any agent's pose that mean a restart (2.0)
     ~wait_for_nodes  float, wall seconds to wait, before spawning, until every agent's pose has a
                      subscriber and its cmd_vel a publisher (its pose_conv and controller are
@@ -27,10 +30,13 @@ import threading
 import time
 
 import rospy
+from geometry_msgs.msg import PoseStamped
 from turtlesim.msg import Pose
 from turtlesim.srv import Kill, SetPen, Spawn, TeleportAbsolute
 
+from first_turn_then_move.control import quaternion_yaw
 from formation_stabilization.launching import spawn_poses
+from formation_stabilization.status import configured_agents
 from headless_turtlesim.kinematics import CENTER
 
 # turtlesim's own turtle1 starts here (turtlesim and headless_turtlesim alike); our turtle1 is
@@ -59,11 +65,16 @@ class Spawner:
         self.tracking = False   # poses count only once our agents are in (not turtlesim's default turtle1)
         self.displaced = False  # agent turtle1 reported turtlesim's default pose: a new simulator's own
         for name in agents:
-            rospy.Subscriber('%s/pose' % name, Pose, self._on_pose, name, queue_size=1)
+            rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, name, queue_size=1)
 
-    def _on_pose(self, msg, name):
+    def _on_pose(self, stamped, name):
         if not self.tracking:
             return
+        p, q = stamped.pose.position, stamped.pose.orientation
+        yaw = quaternion_yaw(q.x, q.y, q.z, q.w)
+        if yaw is None:
+            return
+        msg = Pose(x=p.x, y=p.y, theta=yaw)
         with self.lock:
             self.seen[name] = time.monotonic()
             if name == 'turtle1' and at_default_pose(msg.x, msg.y, msg.theta):
@@ -176,15 +187,15 @@ def wait_for_nodes(agents, timeout):
 def main():
     """Spawns the agents, then watches for a simulator restart until shutdown."""
     rospy.init_node('spawn_agents')
-    agents = rospy.get_param('~agents', None)
+    agents = configured_agents(float(rospy.get_param('~service_timeout', 30.0)))
     if not isinstance(agents, list) or not agents or not all(isinstance(a, str) for a in agents):
-        fatal('~agents must be a non-empty list of names, got %r' % (agents,))
+        fatal('~agents (or the formation node\'s status) must give a non-empty list of names, got %r' % (agents,))
     seed = rospy.get_param('~seed', 0)
     if not isinstance(seed, int) or isinstance(seed, bool):
         fatal('~seed must be an integer, got %r' % (seed,))
     poses = spawn_poses(len(agents), seed, margin=float(rospy.get_param('~margin', 1.0)),
                         min_separation=float(rospy.get_param('~min_separation', 1.0)))
-    sp = Spawner(agents, poses, float(rospy.get_param('~timeout', 30.0)))
+    sp = Spawner(agents, poses, float(rospy.get_param('~service_timeout', 30.0)))
     wait_for_nodes(agents, float(rospy.get_param('~wait_for_nodes', 30.0)))
     sp.spawn(agents, strict=True)
     sp.watch(float(rospy.get_param('~restart_after', 2.0)))

@@ -74,3 +74,18 @@ def wait_summary(wall_timeout, topic='scenario/events'):
         sub.unregister()
     summary = [e for e in seen if e.kind == ScenarioEvent.SUMMARY]
     return (summary[0] if summary else None), (seen[-1] if seen else None)
+
+
+def configured_agents(wall_timeout=60.0, topic=TOPIC):
+    """The agents a helper node (spawn_agents, safety_filter) works for: its ``~agents`` when
+    set, else those of the formation node's latched status, waited for up to ``wall_timeout``
+    seconds, so that the formation configuration is loaded into the formation node alone.
+    None when neither comes."""
+    if rospy.has_param('~agents'):
+        return rospy.get_param('~agents')
+    watcher = StatusWatcher(topic)
+    try:
+        st = watcher.wait(wall_timeout=wall_timeout)
+    finally:
+        watcher.close()
+    return None if st is None else list(st.agents)
