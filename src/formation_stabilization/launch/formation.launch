@@ -4,19 +4,19 @@
        series.launch (launch/series{1,2,3}.launch) include it; see the README for the args. -->
   <arg name="formation" default="square"/>   <!-- active formation of the default config -->
   <arg name="default_config" value="$(find formation_stabilization)/config/default.yaml"/>
-  <arg name="config" default="$(arg default_config)"/>
-  <arg name="seed" default="0"/>
-  <arg name="real_time_factor" default="1.0"/>
-  <arg name="record" default="false"/>
-  <arg name="bag" default="$(env HOME)/.ros/$(arg formation).bag"/>
-  <arg name="sim" default="headless"/>      <!-- headless | turtlesim (the real one, where installed) -->
-  <arg name="snapshot_path" default="$(env HOME)/.ros/$(arg formation).png"/>
-  <arg name="respawn" default="false"/>
-  <arg name="lossy" default="false"/>        <!-- drop and delay robot poses (lossy_relay) -->
-  <arg name="drop" default="0.2"/>
-  <arg name="max_delay" default="0.3"/>
-  <arg name="safety" default="false"/>           <!-- safety_filter between every controller and its robot -->
-  <arg name="safety_distance" default="0.5"/>   <!-- m between centres (formation_stabilization.safety.DEFAULTS) -->
+  <arg name="config" default="$(find formation_stabilization)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>   <!-- = default_config -->
+  <arg name="seed" default="0" doc="random seed of the spawn positions"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
+  <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
+  <arg name="bag" default="$(env HOME)/.ros/$(arg formation).bag" doc="where record writes"/>
+  <arg name="sim" default="headless" doc="headless (owns /clock) or turtlesim (the real one, where installed; wall time)"/>      <!-- headless | turtlesim (the real one, where installed) -->
+  <arg name="snapshot_path" default="$(env HOME)/.ros/$(arg formation).png" doc="where the simulator snapshot service writes its PNG"/>
+  <arg name="respawn" default="false" doc="roslaunch respawns every node that dies"/>
+  <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>        <!-- drop and delay robot poses (lossy_relay) -->
+  <arg name="drop" default="0.2" doc="lossy: share of robot poses lost"/>
+  <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
+  <arg name="safety" default="false" doc="the safety_filter between every controller and its robot"/>           <!-- safety_filter between every controller and its robot -->
+  <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>   <!-- m between centres (formation_stabilization.safety.DEFAULTS) -->
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>

@@ -3,6 +3,21 @@
        roslaunch formation_stabilization line.launch [seed:=N] [real_time_factor:=F] [config:=FILE]
        [record:=true bag:=FILE] [sim:=headless|turtlesim] [respawn:=true] [lossy:=true drop:=P max_delay:=S]
        [safety:=true|false] [safety_distance:=M]; every arg is formation.launch's (see the README). -->
+  <!-- Every arg of formation.launch with its default and doc, declared here so that an <include>
+       of this file may set any of them: written by tools/sync_launch_args.py, checked by make unit. -->
+  <arg name="config" default="$(find formation_stabilization)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>
+  <arg name="seed" default="0" doc="random seed of the spawn positions"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
+  <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
+  <arg name="bag" default="$(env HOME)/.ros/line.bag" doc="where record writes"/>
+  <arg name="sim" default="headless" doc="headless (owns /clock) or turtlesim (the real one, where installed; wall time)"/>
+  <arg name="snapshot_path" default="$(env HOME)/.ros/line.png" doc="where the simulator snapshot service writes its PNG"/>
+  <arg name="respawn" default="false" doc="roslaunch respawns every node that dies"/>
+  <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>
+  <arg name="drop" default="0.2" doc="lossy: share of robot poses lost"/>
+  <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
+  <arg name="safety" default="false" doc="the safety_filter between every controller and its robot"/>
+  <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>
   <include file="$(find formation_stabilization)/launch/formation.launch" pass_all_args="true">
     <arg name="formation" value="line"/>
   </include>

@@ -1,0 +1,41 @@
+"""The launch files: every wrapper declares formation.launch's args with the same defaults, and
+the public args of INTERFACE.md are on every launch file."""
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+sys.path.insert(0, os.path.join(ROOT, 'tools'))
+import sync_launch_args  # noqa: E402
+
+# INTERFACE.md, "Launch": the args users rely on, on every launch file
+PUBLIC = ('seed', 'config', 'real_time_factor', 'record', 'bag', 'sim', 'safety', 'safety_distance')
+
+
+def declared(path):
+    return {a.get('name'): a.get('default') for a in ET.parse(path).getroot().findall('arg')}
+
+
+def test_wrappers_are_in_sync_with_formation_launch():
+    r = subprocess.run([sys.executable, os.path.join(ROOT, 'tools', 'sync_launch_args.py'), '--check'],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_every_launch_file_declares_the_public_args():
+    files = sorted(sync_launch_args.WRAPPERS) + [sync_launch_args.FORMATION]
+    assert len(files) == 6
+    for path in files:
+        missing = [a for a in PUBLIC if a not in declared(path)]
+        assert not missing, '%s lacks %s' % (path, missing)
+
+
+def test_a_stale_wrapper_is_caught(tmp_path):
+    path = sorted(sync_launch_args.WRAPPERS)[0]
+    with open(path) as f:
+        text = f.read()
+    fresh = sync_launch_args.wrapper_text(path, text, sync_launch_args.public_args())
+    assert fresh == text
+    args = [(n, '9.9' if n == 'real_time_factor' else d, doc) for n, d, doc in sync_launch_args.public_args()]
+    assert sync_launch_args.wrapper_text(path, text, args) != text
