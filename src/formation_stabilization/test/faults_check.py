@@ -31,7 +31,8 @@ class Faults(unittest.TestCase):
         cls.goals, cls.goal_times, cls.logs = {}, {}, []
         for i, a in enumerate(AGENTS):
             rospy.Subscriber('/%s/goal' % a, PoseStamped, cls._on_goal, i)
-        cls.rosout = rospy.Subscriber('/rosout', Log, lambda m: cls.logs.append(m.msg))
+        cls.levelled = []                  # (level, msg) of every /rosout message
+        cls.rosout = rospy.Subscriber('/rosout', Log, lambda m: (cls.logs.append(m.msg), cls.levelled.append((m.level, m.msg))))
         cls.pubs = [rospy.Publisher('/%s/robot_pose' % a, PoseStamped, queue_size=10) for a in AGENTS]
         cls.timer = rospy.Timer(rospy.Duration(0.05), cls._publish)
         deadline = time.monotonic() + 10.0   # the node's log reaches us only once connected
@@ -137,6 +138,8 @@ class Faults(unittest.TestCase):
         with self.lock:
             self.assertEqual(max(self.goal_times.values()), last, 'goals still published with turtle2 silent')
         self.assertTrue(self.wait_log('turtle2', 'goals stopped'))
+        self.assertIn(Log.WARN, [lv for lv, m in self.levelled if 'turtle2' in m and 'goals stopped' in m],
+                      'a silent agent on a live connection is a WARN')
         with self.lock:
             Faults.silent = set()   # (and again by the cleanup, should an assertion above fail)
             self.goals.clear()
@@ -144,6 +147,20 @@ class Faults(unittest.TestCase):
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
         with self.lock:
             self.assertGreater(min(self.goal_times.values()), t, 'goals did not resume')
+
+    def test_5_stopped_node_is_info_not_warn(self):
+        """An agent whose robot_pose publisher leaves (its node stopped, as at shutdown) stops the
+        goals with an INFO naming it, not a WARN. Last: turtle3's publisher stays gone."""
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+        del self.levelled[:]
+        with self.lock:
+            Faults.silent = {'turtle3'}
+        self.pubs[3].unregister()
+        self.assertTrue(self.wait_log('publisher gone', 'turtle3'))
+        time.sleep(1.0)
+        about = [(lv, m) for lv, m in self.levelled if 'turtle3' in m]
+        self.assertIn(Log.INFO, [lv for lv, _ in about], about)
+        self.assertNotIn(Log.WARN, [lv for lv, _ in about], about)
 
 
 if __name__ == '__main__':
