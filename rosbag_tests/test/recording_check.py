@@ -25,12 +25,17 @@ STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch i
 def wait_started(env, timeout):
     """Waits (rostopic blocks on the latched status) until the formation node of the launch on
     env's master has every agent's pose; False after ``timeout`` s."""
-    try:
-        return subprocess.run(['rostopic', 'echo', '-n', '1', '--filter', 'not m.started.is_zero()',
-                               '/formation_stabilization/status'], env=env, timeout=timeout,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0
-    except subprocess.TimeoutExpired:
-        return False
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:   # rostopic fails at once while the master is not up yet
+        try:
+            if subprocess.run(['rostopic', 'echo', '-n', '1', '--filter', 'not m.started.is_zero()',
+                               '/formation_stabilization/status'], env=env, timeout=deadline - time.monotonic(),
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0:
+                return True
+        except subprocess.TimeoutExpired:
+            return False
+        time.sleep(0.5)
+    return False
 
 
 def _cmdline(pid):
