@@ -17,6 +17,9 @@
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
   <arg name="safety" default="false" doc="the safety_filter between every controller and its robot"/>
   <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>
+  <arg name="distributed" default="false" doc="one formation_agent per robot (its row of the config only) and the formation_coordinator, no central formation node"/>
+  <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
+  <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="exit_when_done" default="true" doc="the launch ends after the scenario summary"/>
   <include file="$(find formation_stabilization)/launch/series.launch" pass_all_args="true">
     <arg name="series" value="2"/>

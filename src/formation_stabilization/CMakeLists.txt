@@ -5,16 +5,19 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 
 catkin_python_setup()
 
-add_message_files(FILES FormationStatus.msg ScenarioEvent.msg)
+add_message_files(FILES ActiveFormation.msg FormationStatus.msg ScenarioEvent.msg)
 add_service_files(FILES SetFormation.srv SetRotation.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
-  nodes/scenario nodes/lossy_relay nodes/safety_filter
+  nodes/scenario nodes/lossy_relay nodes/safety_filter nodes/formation_agent nodes/formation_coordinator
+  nodes/agent_params
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# the env-loader of machines.launch (an install space: env_loader:=<prefix>/lib/formation_stabilization/robot_env.sh)
+install(PROGRAMS scripts/robot_env.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -35,6 +38,14 @@ if(CATKIN_ENABLE_TESTING)
   foreach(seed 1 2 3)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
+  # distributed mode (issue 13): no central node; the square and the line from the agents;
+  # each agent's subscriptions are its neighbours'; a killed agent rejoins
+  # (the line: separate.test and rosbag_tests' live series 1 and 3 with distributed:=true)
+  add_rostest(test/e2e.test ARGS formation:=square seed:=1 distributed:=true jitter:=0.3)
+  add_rostest(test/agent.test)
+  add_rostest(test/distributed.test)
+  # each robot's nodes as a roslaunch of its own (robot.launch, ROS_NAMESPACE), one master
+  add_rostest(test/separate.test)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test

@@ -3,7 +3,10 @@
        the localization's) pose into robot_pose, first_turn_then_move drives to the goal.
        lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers;
        safety:=true makes the controller publish cmd_vel_wanted, which the central safety_filter
-       turns into cmd_vel (formation.launch starts it). -->
+       turns into cmd_vel (formation.launch starts it).
+       distributed:=true adds this agent's formation_agent, which computes its own goal from its
+       neighbours' robot_pose; agent_params (YAML: neighbours, h, rate, ... of this agent only)
+       configures it (launch_agents cuts it out of the config). -->
   <arg name="agent"/>
   <arg name="respawn" default="false"/>
   <arg name="lossy" default="false"/>
@@ -11,6 +14,10 @@
   <arg name="max_delay" default="0.3"/>
   <arg name="seed" default="0"/>
   <arg name="safety" default="false"/>
+  <arg name="distributed" default="false"/>
+  <arg name="agent_params" default="{}"/>
+  <arg name="jitter" default="0.0"/>      <!-- the agent's period is 1/rate times U(1 - jitter, 1 + jitter) -->
+  <arg name="coordinator" default="/formation_stabilization"/>   <!-- whose active_formation it follows -->
   <group ns="$(arg agent)">
     <node pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
       <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
@@ -28,6 +35,14 @@
       <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
       <!-- turtlesim's world: a goal beyond it is not followed -->
       <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
+    </node>
+    <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
+          respawn="$(arg respawn)">
+      <remap from="active_formation" to="$(arg coordinator)/active_formation"/>
+      <!-- turtlesim's world (headless_turtlesim.kinematics.WORLD); a config's own workspace overrides it -->
+      <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
+      <rosparam subst_value="true">$(arg agent_params)</rosparam>
+      <param name="jitter" value="$(arg jitter)"/>
     </node>
   </group>
 </launch>

@@ -17,6 +17,9 @@
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
   <arg name="safety" default="false" doc="the safety_filter between every controller and its robot"/>           <!-- safety_filter between every controller and its robot -->
   <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>   <!-- m between centres (formation_stabilization.safety.DEFAULTS) -->
+  <arg name="distributed" default="false" doc="one formation_agent per robot (its row of the config only) and the formation_coordinator, no central formation node"/>
+  <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
+  <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -32,10 +35,18 @@
   <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
         output="screen" respawn="$(arg respawn)" required="$(arg required)"/>
 
-  <node pkg="formation_stabilization" type="formation_stabilization_node" name="formation_stabilization"
-        output="screen" respawn="$(arg respawn)" required="$(arg required)">
-    <!-- turtlesim's world (headless_turtlesim.kinematics.WORLD; a launch file needs the literal);
-         a config that sets its own workspace overrides it -->
+  <node unless="$(arg distributed)" pkg="formation_stabilization" type="formation_stabilization_node"
+        name="formation_stabilization" output="screen" respawn="$(arg respawn)" required="$(arg required)">
+    <!-- turtlesim's world; a config that sets its own workspace overrides it -->
+    <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
+    <rosparam command="load" file="$(arg config)"/>
+    <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
+  </node>
+  <!-- distributed:=true: no central formation node. The coordinator, under the same name, owns
+       set_formation / set_rotation and the status, and publishes the active formation that every
+       agent's formation_agent (agent.launch) follows; the goals come only from the agents. -->
+  <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_coordinator"
+        name="formation_stabilization" output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
@@ -55,8 +66,8 @@
   </node>
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
-  <node pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety)"/>
+  <node if="$(arg robots)" pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) distributed:=$(arg distributed) jitter:=$(arg jitter)"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
         args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>

@@ -16,9 +16,22 @@ import tempfile
 import rospkg
 import yaml
 
+from formation_stabilization import config, distributed
 from formation_stabilization.launching import agents_launch_xml
 
 SIMULATORS = ('headless', 'turtlesim')
+
+
+def agent_params_args(cfg):
+    """distributed:=true: {agent: [('agent_params', its formation_agent parameters as YAML)]},
+    each agent's row of the config only. A config that the formation coordinator will refuse
+    gives none: the coordinator then stops the launch with the reason."""
+    try:
+        rows = distributed.agent_params(config.from_params(cfg, dim=distributed.DIM))
+    except config.ConfigError:
+        return None
+    return {name: [('agent_params', yaml.safe_dump(row, default_flow_style=True).strip())]
+            for name, row in rows.items()}
 
 
 def main(argv=None):
@@ -48,11 +61,13 @@ def main(argv=None):
             sys.stderr.write('launch_agents: argument %r is not name:=value\n' % a)
             sys.exit(2)
         args.append(tuple(a.split(':=', 1)))
+    distributed_mode = any(k == 'distributed' and v.lower() in ('true', '1') for k, v in args)
+    per_agent = agent_params_args(cfg) if distributed_mode else None
     agent_launch = os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'launch', 'agent.launch')
     fd, out = tempfile.mkstemp(prefix='agents-', suffix='.launch',
                                dir=os.environ.get('ROS_LOG_DIR') or None)
     with os.fdopen(fd, 'w') as f:
-        f.write(agents_launch_xml(agents, agent_launch, args))
+        f.write(agents_launch_xml(agents, agent_launch, args, per_agent))
     # A node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
     # machine) is escalated in seconds, not roslaunch's default 15 + 2 s: the parent roslaunch
     # waits for this one, and a user's Ctrl-C should stop everything promptly.

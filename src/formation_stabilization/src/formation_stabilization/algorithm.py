@@ -12,6 +12,10 @@ when the graph has a globally reachable node (Cortés, Automatica 45(12):2754-27
 A may be a dense array (or nested lists) or a ``scipy.sparse`` matrix or array: ``update``,
 ``b_matrix``, ``laplacian``, ``out_degrees`` and ``globally_reachable_nodes`` then cost O(n + edges)
 and give the dense results (to rounding). ``use_sparse`` is the rule the node follows to choose.
+
+``agent_b``, ``agent_step`` and ``agent_update`` are the same equations for one agent, from its
+neighbours' positions relative to its own (the distributed formation_agent node uses them;
+``update`` is their vectorised form, tested equal).
 """
 from typing import NamedTuple
 
@@ -139,6 +143,55 @@ def update(p, a, b, h, r=None):
     if anchored.any():
         new[anchored] = p[anchored]
     return new
+
+
+def agent_b(z_i, z_neighbours, weights):
+    """Agent i's row of equation (2) from what the agent itself knows: its own slot z_i, its
+    neighbours' slots {j: z_j} and its weights {j: a_ij}. b_i = sum_j a_ij (z_i - z_j), the
+    row i of L Z* (the same value ``b_matrix`` gives, to rounding)."""
+    z_i = np.asarray(z_i, dtype=float)
+    b = np.zeros_like(z_i)
+    for j, w in weights.items():
+        b += w * (z_i - np.asarray(z_neighbours[j], dtype=float))
+    return b
+
+
+def agent_step(relative, weights, b_i, h, r=None):
+    """Equation (1) for one agent in relative terms: the displacement from p_i to its goal.
+
+    ``relative`` {j: p_j - p_i} holds each neighbour's position relative to agent i (what a
+    relative sensor measures), ``weights`` {j: a_ij > 0}, ``b_i`` the agent's row of b. Since
+    (1 - h) p_i + (h/d_i)(sum_j a_ij p_j + R b_i) = p_i + (h/d_i)(sum_j a_ij (p_j - p_i) + R b_i),
+    the displacement (h/d_i)(sum_j a_ij (p_j - p_i) + R b_i) needs no world frame beyond a
+    common orientation (R). An agent with no neighbours (d_i = 0) stays: displacement 0.
+    """
+    b_i = np.asarray(b_i, dtype=float)
+    rb = b_i if r is None else np.asarray(r, dtype=float) @ b_i
+    d = 0.0
+    s = np.zeros_like(b_i)
+    for j, w in weights.items():
+        if w:
+            d += w
+            s += w * np.asarray(relative[j], dtype=float)
+    if d == 0.0:
+        return np.zeros_like(b_i)
+    return (h / d) * (s + rb)
+
+
+def agent_update(p_i, relative, weights, b_i, h, r=None):
+    """Agent i's goal: p_i plus ``agent_step``. Row i of ``update(P, A, b, h, R)`` equals
+    ``agent_update(P[i], {j: P[j] - P[i]}, {j: A[i, j]}, b[i], h, R)`` (tested on random graphs)."""
+    p_i = np.asarray(p_i, dtype=float)
+    return p_i + agent_step(relative, weights, b_i, h, r)
+
+
+def neighbour_weights(a, i):
+    """{j: a_ij} for the j with a_ij > 0: agent i's row of A, what the agent needs to know."""
+    if is_sparse(a):
+        row = _csr(a)[i]
+        return {int(j): float(w) for j, w in zip(row.indices, row.data) if w > 0}
+    row = np.asarray(a, dtype=float)[i]
+    return {int(j): float(row[j]) for j in np.flatnonzero(row > 0)}
 
 
 def shape_error(p, z, r=None):

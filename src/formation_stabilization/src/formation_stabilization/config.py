@@ -158,6 +158,18 @@ def _sparse_adjacency(value, n):
     return a
 
 
+def workspace(ws):
+    """``[xmin, ymin, xmax, ymax]`` as a tuple of floats, or None for None."""
+    if ws is None:
+        return None
+    if not isinstance(ws, (list, tuple)) or len(ws) != 4:
+        raise ConfigError('workspace', 'must be [xmin, ymin, xmax, ymax], got %r' % (ws,))
+    ws = tuple(number('workspace', v) for v in ws)
+    if not (ws[0] < ws[2] and ws[1] < ws[3]):
+        raise ConfigError('workspace', 'needs xmin < xmax and ymin < ymax, got %r' % (list(ws),))
+    return ws
+
+
 def formation_shape(param, value, n, dim=None):
     return matrix(param, value, rows=n, cols=dim)
 
@@ -201,13 +213,7 @@ def from_params(params, dim=None):
     frame = get['frame_id']
     if not isinstance(frame, str) or not frame:
         raise ConfigError('frame_id', 'must be a non-empty string, got %r' % (frame,))
-    ws = get['workspace']
-    if ws is not None:
-        if not isinstance(ws, (list, tuple)) or len(ws) != 4:
-            raise ConfigError('workspace', 'must be [xmin, ymin, xmax, ymax], got %r' % (ws,))
-        ws = tuple(number('workspace', v) for v in ws)
-        if not (ws[0] < ws[2] and ws[1] < ws[3]):
-            raise ConfigError('workspace', 'needs xmin < xmax and ymin < ymax, got %r' % (list(ws),))
+    ws = workspace(get['workspace'])
     return Config(
         agents=agents, workspace=ws, adjacency=a, formations=shapes, formation=active,
         h=number('h', get['h'], 0.0, 1.0),

@@ -24,14 +24,15 @@ def spawn_poses(n, seed, world=WORLD, margin=1.0, min_separation=1.0, tries=1000
     return poses
 
 
-def agents_launch_xml(agents, agent_launch, args=()):
+def agents_launch_xml(agents, agent_launch, args=(), per_agent=None):
     """A launch file that includes ``agent_launch`` once per agent with ``agent:=<name>`` and the
-    given extra (name, value) args."""
+    given extra (name, value) args; ``per_agent`` {name: [(arg, value), ...]} adds args of one
+    agent's own (its formation_agent's parameters, in distributed mode)."""
     lines = ['<launch>']
     for name in agents:
         lines.append('  <include file=%s>' % quoteattr(agent_launch))
         lines.append('    <arg name="agent" value=%s/>' % quoteattr(name))
-        for k, v in args:
+        for k, v in list(args) + list((per_agent or {}).get(name, ())):
             lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
         lines.append('  </include>')
     lines.append('</launch>')

@@ -1,0 +1,189 @@
+"""The formation_coordinator node (distributed mode, named formation_stabilization there): owns
+the formation switches and reports progress. It computes no goals: the formation_agent nodes do.
+
+Private parameters: the formation node's (config/default.yaml; validated by the same
+config.from_params, with the same refusals): ~agents, ~adjacency, ~formations, ~formation, ~h,
+~theta, ~rate (status updates per second here), ~reached_tolerance, ~stale_timeout, ~frame_id,
+~workspace (poses outside are ignored).
+
+Publishes ~active_formation (formation_stabilization/ActiveFormation, latched): the formation
+every agent follows (name, theta, Z*, change counter), at start-up and on every change.
+Services ~set_formation, ~set_rotation (as the central node's: a bad request gets success false
+and the reason). Monitoring only: subscribes <agent>/robot_pose of every agent and publishes
+~shape_error (std_msgs/Float64, while every pose is fresh) and ~status
+(formation_stabilization/FormationStatus, latched; on every change and once a second of ROS
+time); sets ~started_at and ~reached_in as the central node does.
+"""
+import math
+import sys
+import threading
+
+import rospy
+from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Float64
+
+from formation_stabilization import algorithm, config, distributed
+from formation_stabilization.monitor import Monitor
+from formation_stabilization.msg import ActiveFormation, FormationStatus
+from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
+                                         SetRotationResponse)
+
+DIM = 2
+STATUS_PERIOD = 1.0   # s of ROS time between two status messages when nothing changes
+
+
+class Coordinator:
+    def __init__(self, cfg):
+        self.cfg = cfg
+        self.lock = threading.Lock()
+        self.monitor = Monitor(cfg.agents, cfg.reached_tolerance, cfg.stale_timeout)
+        self.name, self.z, self.theta = cfg.formation, cfg.formations[cfg.formation], cfg.theta
+        self.asked = rospy.Time.now()
+        self.monitor.select(self.z, self.theta, counted=False)
+        self.active_pub = rospy.Publisher('~active_formation', ActiveFormation, queue_size=1, latch=True)
+        self.status_pub = rospy.Publisher('~status', FormationStatus, queue_size=1, latch=True)
+        self.error_pub = rospy.Publisher('~shape_error', Float64, queue_size=1)
+        self.subs = [rospy.Subscriber('%s/robot_pose' % a, PoseStamped, self._on_pose, i, queue_size=1)
+                     for i, a in enumerate(cfg.agents)]
+        self.last_status = None
+        self.last_tick = None
+        self.silent = []
+        self._publish_active()
+        rospy.Service('~set_formation', SetFormation, self._on_set_formation)
+        rospy.Service('~set_rotation', SetRotation, self._on_set_rotation)
+
+    def _publish_active(self):
+        msg = ActiveFormation()
+        msg.header.stamp = self.asked
+        msg.header.frame_id = self.cfg.frame_id
+        msg.formation, msg.theta, msg.change = self.name, self.theta, self.monitor.change
+        msg.agents = list(self.cfg.agents)
+        msg.positions = [float(v) for v in self.z.reshape(-1)]
+        self.active_pub.publish(msg)
+
+    def _on_pose(self, msg, i):
+        p = msg.pose.position
+        why = distributed.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
+        if why is not None:
+            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why))
+            return
+        stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
+        with self.lock:
+            self.monitor.pose(i, p.x, p.y, stamp.to_sec())
+
+    def _select(self, name, z, theta):
+        with self.lock:
+            self.name, self.z, self.theta = name, z, theta
+            self.asked = rospy.Time.now()
+            self.monitor.select(z, theta)
+            self._publish_active()
+            self._publish_status(self.asked)
+
+    def _on_set_formation(self, req):
+        try:
+            if req.name:
+                if req.name not in self.cfg.formations:
+                    raise config.ConfigError('name', 'unknown formation %r (known: %s)'
+                                             % (req.name, ', '.join(sorted(self.cfg.formations))))
+                name, z = req.name, self.cfg.formations[req.name]
+            else:
+                name, z = 'custom', config.flat_formation(req.positions, self.cfg.n, DIM)
+        except config.ConfigError as e:
+            why = str(e).lstrip('~')   # a request field, not a parameter
+            rospy.logwarn('set_formation refused: %s' % why)
+            return SetFormationResponse(False, why)
+        self._select(name, z, self.theta)
+        rospy.set_param('~formation', name)
+        rospy.loginfo("formation set to '%s' (the agents follow %s)" % (name, self.active_pub.resolved_name))
+        return SetFormationResponse(True, "formation '%s' active" % name)
+
+    def _on_set_rotation(self, req):
+        try:
+            theta = config.number('theta', req.theta)
+        except config.ConfigError as e:
+            why = str(e).lstrip('~')
+            rospy.logwarn('set_rotation refused: %s' % why)
+            return SetRotationResponse(False, why)
+        self._select(self.name, self.z, theta)
+        rospy.set_param('~theta', theta)
+        rospy.loginfo('formation rotated to %.4f rad (%.1f deg)' % (theta, math.degrees(theta)))
+        return SetRotationResponse(True, 'rotation %.6f rad active' % theta)
+
+    def _publish_status(self, now):
+        m = self.monitor
+        msg = FormationStatus()
+        msg.header.stamp = now
+        msg.header.frame_id = self.cfg.frame_id
+        msg.formation, msg.theta, msg.change = self.name, self.theta, m.change
+        msg.positions = [float(v) for v in self.z.reshape(-1)]
+        msg.agents = list(self.cfg.agents)
+        msg.shape_error = m.error
+        msg.started = rospy.Time.from_sec(m.started) if m.started is not None else rospy.Time()
+        msg.reached = m.reached
+        msg.reached_at = rospy.Time.from_sec(m.reached_at) if m.reached_at is not None else rospy.Time()
+        msg.reached_in = m.reached_at - m.started if m.reached else math.nan
+        msg.waiting = m.waiting()
+        msg.silent = m.silent(now.to_sec())
+        self.status_pub.publish(msg)
+        self.last_status = now
+
+    def tick(self):
+        now = rospy.Time.now()
+        with self.lock:
+            m = self.monitor
+            if self.last_tick is not None and now < self.last_tick:
+                rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
+                              % (self.last_tick.to_sec(), now.to_sec()))
+                m.forget()
+            self.last_tick = now
+            events = m.step(now.to_sec())
+            silent = m.silent(now.to_sec())
+            changed = bool(events) or silent != self.silent
+            if silent != self.silent and silent:
+                rospy.logwarn('no robot_pose for more than %.1f s from: %s (the agents sensing them stop)'
+                              % (self.cfg.stale_timeout, ', '.join(silent)))
+            self.silent = silent
+            if 'started' in events:
+                rospy.set_param('~started_at', m.started)   # for benchmarks and tests, as the central node
+            if 'reached' in events:
+                rospy.set_param('~reached_in', m.reached_at - m.started)
+                rospy.loginfo("formation '%s' reached in %.1f s (shape error %.3f m)"
+                              % (self.name, m.reached_at - m.started, m.error))
+            fresh = not m.waiting() and not silent
+            err = m.error
+            if changed or self.last_status is None or (now - self.last_status).to_sec() >= STATUS_PERIOD:
+                self._publish_status(now)
+        if fresh:
+            self.error_pub.publish(Float64(err))
+            rospy.loginfo_throttle(5.0, "formation '%s': shape error %.3f m" % (self.name, err))
+
+
+def read_config():
+    params = rospy.get_param('~', {})
+    known = set(config.REQUIRED) | set(config.DEFAULTS) | {'started_at', 'reached_in'}
+    for key in sorted(set(params) - known):
+        rospy.logwarn('unknown parameter ~%s ignored' % key)
+    try:
+        return config.from_params(params, dim=DIM)
+    except config.ConfigError as e:
+        rospy.logfatal('formation_coordinator refuses its configuration: %s' % e)
+        sys.exit(1)
+
+
+def main():
+    """Runs the coordinator until shutdown."""
+    rospy.init_node('formation_coordinator')
+    cfg = read_config()
+    rospy.loginfo("formation_coordinator: %d agents, formation '%s', theta=%g; goals come from each agent's "
+                  "formation_agent (contraction %.3f per step at h=%g when they update together)"
+                  % (cfg.n, cfg.formation, cfg.theta, algorithm.contraction(cfg.adjacency, cfg.h), cfg.h))
+    node = Coordinator(cfg)
+    rate = rospy.Rate(cfg.rate)
+    while not rospy.is_shutdown():
+        node.tick()
+        try:
+            rate.sleep()
+        except rospy.ROSTimeMovedBackwardsException:
+            continue
+        except rospy.ROSInterruptException:
+            break

@@ -1,0 +1,83 @@
+"""Watching a formation form, ROS-free: shape error, when the formation was started and reached,
+which agents are waited for or silent (the fields of FormationStatus). The distributed mode's
+formation_coordinator uses it; it computes no goals."""
+import math
+
+import numpy as np
+
+from . import algorithm
+
+HOLD = 1.0   # s the shape error must stay under tolerance for the formation to count as reached
+
+
+class Monitor:
+    """Latest pose of every agent (times in seconds) and the progress of the active formation."""
+
+    def __init__(self, agents, tolerance, stale_timeout):
+        self.agents = list(agents)
+        self.tolerance = tolerance
+        self.stale_timeout = stale_timeout
+        self.positions = np.zeros((len(agents), 2))
+        self.stamps = [None] * len(agents)
+        self.change = 0
+        self.z = None
+        self.r = None
+        self.error = math.nan
+        self._reset_progress()
+
+    def _reset_progress(self):
+        self.started = None         # time of the first step with every pose fresh
+        self.below_since = None
+        self.reached = False
+        self.reached_at = None
+
+    def select(self, z, theta, counted=True):
+        """A new active formation (``counted``: a change, not the start-up one)."""
+        self.z = np.asarray(z, dtype=float)
+        self.r = algorithm.rotation_2d(theta)
+        if counted:
+            self.change += 1
+        self._reset_progress()
+
+    def pose(self, i, x, y, stamp):
+        self.positions[i] = (x, y)
+        self.stamps[i] = stamp
+
+    def forget(self):
+        """Time went backwards: every pose and the progress are dropped."""
+        self.stamps = [None] * len(self.agents)
+        self._reset_progress()
+
+    def waiting(self):
+        return [self.agents[i] for i, s in enumerate(self.stamps) if s is None]
+
+    def silent(self, now):
+        return [self.agents[i] for i, s in enumerate(self.stamps)
+                if s is not None and now - s > self.stale_timeout]
+
+    def step(self, now):
+        """One look at the formation at time ``now``; returns the list of what changed:
+        'started', 'reached' (with ``reached_at`` the time the error went under the tolerance
+        for good). The shape error is NaN until every pose is in; while an agent is silent it
+        is computed from the last poses but the formation is not counted as reached."""
+        events = []
+        if self.waiting():
+            self.error = math.nan
+            return events
+        self.error = algorithm.shape_error(self.positions, self.z, self.r)
+        if self.silent(now):
+            self.below_since = None
+            return events
+        if self.started is None:
+            self.started = now
+            events.append('started')
+        if self.error >= self.tolerance:
+            self.below_since = None
+            return events
+        if self.below_since is None:
+            self.below_since = now
+        if not self.reached and now - self.below_since >= HOLD:
+            self.reached = True
+            self.reached_at = self.below_since
+            events.append('reached')
+        return events

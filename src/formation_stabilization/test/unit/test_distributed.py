@@ -1,0 +1,280 @@
+"""The distributed form of equation (1): one agent's relative update is a row of the vectorised
+``update``; asynchronous runs (jittered rates, bounded delays) reach the central fixed point;
+the formation_agent's configuration and state (formation_stabilization.distributed)."""
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from formation_stabilization import algorithm as alg, asynchronous, config, distributed
+
+THIRD = 1.0 / 3.0
+A4 = np.full((4, 4), THIRD) - THIRD * np.eye(4)
+SQUARE = np.array([[0, 0], [0, 3], [3, 3], [3, 0]], float)
+LINE = np.array([[0, 0], [1, 1], [2, 2], [3, 3]], float)
+SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def problems(draw, max_n=25):
+    """(P, A, Z*, h, R) on a random weighted digraph (anchors and isolated nodes included)."""
+    rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
+    n = draw(st.integers(1, max_n))
+    a = rng.uniform(0.05, 3.0, (n, n)) * (rng.random((n, n)) < draw(st.floats(0.0, 1.0)))
+    np.fill_diagonal(a, 0.0)
+    dim = draw(st.sampled_from([1, 2, 3]))
+    p = rng.uniform(-20, 20, (n, dim))
+    z = rng.uniform(-5, 5, (n, dim))
+    h = draw(st.floats(0.01, 0.99))
+    r = alg.rotation_2d(draw(st.floats(-math.pi, math.pi))) if dim == 2 else None
+    return p, a, z, h, r
+
+
+@SETTINGS
+@given(problems(), st.booleans())
+def test_agent_update_is_a_row_of_update(problem, sparse):
+    """update(P, A, b, h, R)[i] == agent_update(p_i, {j: p_j - p_i}, {j: a_ij}, b_i, h, R) for
+    every i, with b_i from the agent's own slots (agent_b) equal to row i of b_matrix."""
+    p, a, z, h, r = problem
+    a_in = sp.csr_matrix(a) if sparse else a
+    b = alg.b_matrix(a_in, z)
+    central = alg.update(p, a_in, b, h, r)
+    scale = 1.0 + np.abs(p).max() + np.abs(z).max()
+    for i in range(len(p)):
+        w = alg.neighbour_weights(a_in, i)
+        assert set(w) == set(np.flatnonzero(a[i] > 0))
+        b_i = alg.agent_b(z[i], {j: z[j] for j in w}, w)
+        assert np.allclose(b_i, b[i], rtol=0, atol=1e-12 * scale * (1 + sum(w.values())))
+        got = alg.agent_update(p[i], {j: p[j] - p[i] for j in w}, w, b_i, h, r)
+        assert np.allclose(got, central[i], rtol=0, atol=1e-11 * scale * (1 + sum(w.values())))
+
+
+def test_agent_step_uses_only_relative_positions():
+    """The displacement does not change when the whole team is translated (a relative sensor
+    sees the same), and an agent with no neighbours stays where it is."""
+    w = {1: THIRD, 2: THIRD, 3: THIRD}
+    b = alg.b_matrix(A4, SQUARE)[0]
+    rel = {j: SQUARE[j] * 1.7 - [0.3, 0.2] for j in w}
+    assert np.allclose(alg.agent_step(rel, w, b, 0.25), alg.agent_step(dict(rel), w, b, 0.25))
+    p = np.array([[1.0, 2.0], [4.0, 1.0], [3.0, 3.0], [0.5, 5.0]])
+    shift = np.array([10.0, -3.0])
+    g1 = alg.agent_update(p[0], {j: p[j] - p[0] for j in w}, w, b, 0.25)
+    g2 = alg.agent_update(p[0] + shift, {j: (p[j] + shift) - (p[0] + shift) for j in w}, w, b, 0.25)
+    assert np.allclose(g2 - g1, shift)
+    assert np.array_equal(alg.agent_update(p[0], {}, {}, [0.0, 0.0], 0.25), p[0])
+
+
+def test_agent_update_is_not_the_absolute_form_with_a_wrong_sign():
+    """A check that can fail: the relative form with p_i - p_j instead of p_j - p_i differs."""
+    w = {1: THIRD, 2: THIRD, 3: THIRD}
+    p = np.array([[1.0, 2.0], [4.0, 1.0], [3.0, 3.0], [0.5, 5.0]])
+    b = alg.b_matrix(A4, SQUARE)
+    right = alg.agent_update(p[0], {j: p[j] - p[0] for j in w}, w, b[0], 0.25)
+    wrong = alg.agent_update(p[0], {j: p[0] - p[j] for j in w}, w, b[0], 0.25)
+    assert np.allclose(right, alg.update(p, A4, b, 0.25)[0])
+    assert not np.allclose(wrong, right)
+
+
+@pytest.mark.parametrize('theta', [0.0, 1.0])
+@pytest.mark.parametrize('seed', range(3))
+def test_synchronous_agents_are_the_central_iteration(seed, theta):
+    """All agents at once, no delay, no jitter: step for step the central iteration, so the
+    distributed fixed point is the central one (same start, same end, to 1e-9)."""
+    r = alg.rotation_2d(theta)
+    p0 = np.random.default_rng(seed).uniform(0, 11, (4, 2))
+    central, steps = alg.iterate(p0, A4, SQUARE, 0.25, r, tol=1e-6)
+    dist, t, updates = asynchronous.run(p0, A4, SQUARE, 0.25, r, rate=10.0, phases=False, tol=1e-6)
+    assert steps is not None and t is not None
+    assert updates == 4 * steps
+    assert t == pytest.approx((steps - 1) * 0.1)
+    assert np.allclose(dist, central, atol=1e-9)
+
+
+def _eight():
+    """config/eight.yaml's graph: 8 agents, a sparse directed graph."""
+    import os
+    import yaml
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, '..', '..', 'config', 'eight.yaml')) as f:
+        cfg = config.from_params(yaml.safe_load(f), dim=2)
+    return cfg.adjacency, next(iter(cfg.formations.values()))
+
+
+@pytest.mark.parametrize('graph', ['report', 'eight'])
+@pytest.mark.parametrize('seed', range(20))
+def test_jittered_delayed_agents_converge(seed, graph):
+    """The paper's partially asynchronous result: rates jittered by +-50 %, every neighbour
+    position up to 0.3 s (3 periods) old; each of 20 seeds reaches the formation, and its end
+    is a fixed point of the central update (the central node would not move it)."""
+    a, z = (A4, SQUARE) if graph == 'report' else _eight()
+    r = alg.rotation_2d(0.4)
+    p0 = np.random.default_rng(100 + seed).uniform(0, 11, (len(z), 2))
+    p, t, updates = asynchronous.run(p0, a, z, 0.25, r, rate=10.0, jitter=0.5, max_delay=0.3,
+                                     seed=seed, tol=1e-6, t_max=600.0)
+    assert t is not None, 'seed %d: shape error %.3g after %d updates' % (seed, alg.shape_error(p, z, r), updates)
+    assert alg.shape_error(p, z, r) < 1e-6
+    central_step = alg.update(p, a, alg.b_matrix(a, z), 0.25, r)
+    assert np.abs(central_step - p).max() < 1e-5
+
+
+def test_unbounded_delays_break_convergence():
+    """The bound on delays matters (and the model applies them): with neighbours seen only as
+    they were at the start (every delay longer than the run), no seed reaches the formation."""
+    for seed in range(3):
+        p0 = np.random.default_rng(seed).uniform(0, 11, (4, 2))
+        _, t, _ = asynchronous.run(p0, A4, LINE, 0.25, rate=10.0, jitter=0.5, max_delay=1e6, seed=seed,
+                                   t_max=60.0)
+        assert t is None
+
+
+def test_unbounded_h_diverges_so_the_model_can_fail():
+    """h = 1.9 (outside (0, 1)) on the report's graph does not converge: the model can say no."""
+    p0 = np.random.default_rng(1).uniform(0, 11, (4, 2))
+    _, t, _ = asynchronous.run(p0, A4, SQUARE, 1.9, rate=10.0, jitter=0.5, max_delay=0.3, seed=0, t_max=30.0)
+    assert t is None
+
+
+# --- the formation_agent's configuration ---------------------------------------------------
+def _report_cfg():
+    return config.from_params({'agents': ['turtle0', 'turtle1', 'turtle2', 'turtle3'], 'adjacency': A4.tolist(),
+                               'formations': {'square': SQUARE.tolist(), 'line': LINE.tolist()},
+                               'formation': 'square'}, dim=2)
+
+
+def test_agent_params_are_the_agents_row_only():
+    rows = distributed.agent_params(_report_cfg())
+    assert sorted(rows) == ['turtle0', 'turtle1', 'turtle2', 'turtle3']
+    assert rows['turtle2']['neighbours'] == {'turtle0': THIRD, 'turtle1': THIRD, 'turtle3': THIRD}
+    assert rows['turtle2']['h'] == 0.25 and rows['turtle2']['rate'] == 10.0
+    assert 'adjacency' not in rows['turtle2'] and 'formations' not in rows['turtle2']
+
+
+def test_agent_params_of_a_sparse_directed_graph():
+    a, _ = _eight()
+    import os
+    import yaml
+    here = os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(here, '..', '..', 'config', 'eight.yaml')) as f:
+        cfg = config.from_params(yaml.safe_load(f), dim=2)
+    rows = distributed.agent_params(cfg)
+    for i, name in enumerate(cfg.agents):
+        want = {cfg.agents[j] for j in np.flatnonzero(np.asarray(a)[i] > 0)}
+        assert set(rows[name]['neighbours']) == want
+
+
+@pytest.mark.parametrize('params, param', [
+    ({}, 'neighbours'),
+    ({'neighbours': [1, 2]}, 'neighbours'),
+    ({'neighbours': {'turtle1': 0.0}}, 'neighbours/turtle1'),
+    ({'neighbours': {'turtle1': -1}}, 'neighbours/turtle1'),
+    ({'neighbours': {'turtle1': float('nan')}}, 'neighbours/turtle1'),
+    ({'neighbours': {'turtle1': 'x'}}, 'neighbours/turtle1'),
+    ({'neighbours': {'turtle0': 1.0}}, 'neighbours'),
+    ({'neighbours': {'1bad': 1.0}}, 'neighbours'),
+    ({'neighbours': {}, 'h': 1.0}, 'h'),
+    ({'neighbours': {}, 'rate': 0}, 'rate'),
+    ({'neighbours': {}, 'jitter': 1.0}, 'jitter'),
+    ({'neighbours': {}, 'jitter': -0.1}, 'jitter'),
+    ({'neighbours': {}, 'stale_timeout': 0}, 'stale_timeout'),
+    ({'neighbours': {}, 'workspace': [0, 0, 1]}, 'workspace'),
+    ({'neighbours': {}, 'frame_id': ''}, 'frame_id'),
+    ({'neighbours': {}, 'seed': -1}, 'seed'),
+])
+def test_bad_agent_params_name_the_parameter(params, param):
+    with pytest.raises(config.ConfigError) as e:
+        distributed.agent_config('turtle0', params)
+    assert e.value.param == param
+
+
+def test_good_agent_params():
+    c = distributed.agent_config('turtle0', {'neighbours': {'turtle1': 1, 'turtle2': 0.5}, 'jitter': 0.3,
+                                             'workspace': [0, 0, 11, 11]})
+    assert c.neighbours == {'turtle1': 1.0, 'turtle2': 0.5}
+    assert c.jitter == 0.3 and c.workspace == (0.0, 0.0, 11.0, 11.0) and c.rate == 10.0
+
+
+# --- the agent's state -------------------------------------------------------------------------
+NAMES = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
+
+
+def _agent(name='turtle0', **kw):
+    row = distributed.agent_params(_report_cfg())[name]
+    row.update(kw)
+    return distributed.Agent(distributed.agent_config(name, row))
+
+
+def test_agent_goal_is_the_central_goal():
+    ag = _agent('turtle2')
+    p = np.array([[1.0, 2.0], [4.0, 1.0], [3.0, 3.0], [0.5, 5.0]])
+    assert ag.follow('line', 0.5, NAMES, LINE.reshape(-1).tolist(), 1) is None
+    assert ag.goal(0.0) == (None, None)
+    assert sorted(ag.waiting()) == NAMES
+    for k, name in enumerate(NAMES):
+        ag.pose(name, p[k, 0], p[k, 1], 1.0)
+    g, clamped = ag.goal(1.5)
+    central = alg.update(p, A4, alg.b_matrix(A4, LINE), 0.25, alg.rotation_2d(0.5))
+    assert np.allclose(g, central[2], atol=1e-12) and not clamped
+
+
+def test_agent_stops_for_a_silent_neighbour_and_resumes():
+    ag = _agent('turtle0', stale_timeout=2.0)
+    ag.follow('square', 0.0, NAMES, SQUARE.reshape(-1).tolist(), 0)
+    for name in NAMES:
+        ag.pose(name, 5.0, 5.0, 0.0)
+    for name in ['turtle0', 'turtle2', 'turtle3']:
+        ag.pose(name, 5.0, 5.0, 2.5)
+    assert ag.goal(1.9)[0] is not None                  # turtle1 last heard at 0 s: not yet silent
+    assert ag.goal(2.5) == (None, None)
+    assert [s[0] for s in ag.silent(2.5)] == ['turtle1']
+    ag.pose('turtle1', 6.0, 5.0, 2.6)
+    assert ag.silent(2.6) == [] and ag.goal(2.6)[0] is not None
+
+
+def test_agent_ignores_agents_that_are_not_neighbours():
+    """A graph where turtle0 senses only turtle1: turtle2's pose makes no difference to its goal."""
+    ag = distributed.Agent(distributed.agent_config('turtle0', {'neighbours': {'turtle1': 1.0}}))
+    assert ag.sensed == ['turtle0', 'turtle1']
+    assert ag.follow('square', 0.0, NAMES, SQUARE.reshape(-1).tolist(), 0) is None
+    ag.pose('turtle0', 1.0, 1.0, 0.0)
+    ag.pose('turtle1', 2.0, 4.0, 0.0)
+    g, _ = ag.goal(0.1)
+    # p0 + h (p1 - p0 + (z0 - z1)) with a_01 = 1
+    assert np.allclose(g, [1.0, 1.0] + 0.25 * (np.array([1.0, 3.0]) + (SQUARE[0] - SQUARE[1])))
+
+
+def test_agent_refuses_a_formation_without_its_slots():
+    ag = _agent('turtle0')
+    assert 'turtle3' in ag.follow('square', 0.0, NAMES[:3], SQUARE[:3].reshape(-1).tolist(), 0)
+    assert ag.follow('square', 0.0, NAMES, [0.0] * 7, 0) is not None
+    assert ag.follow('square', float('nan'), NAMES, SQUARE.reshape(-1).tolist(), 0) is not None
+    assert ag.b is None
+    # the order of the message's agents does not matter
+    perm = [3, 1, 0, 2]
+    assert ag.follow('square', 0.0, [NAMES[k] for k in perm], SQUARE[perm].reshape(-1).tolist(), 0) is None
+    assert np.allclose(ag.b, alg.b_matrix(A4, SQUARE)[0])
+
+
+def test_agent_goal_clamped_into_the_workspace():
+    ag = _agent('turtle0', workspace=[0.0, 0.0, 11.0, 11.0])
+    ag.follow('far', 0.0, NAMES, (np.array([[-30, 0], [0, 0], [0, 0], [0, 0]], float)).reshape(-1).tolist(), 0)
+    for name in NAMES:
+        ag.pose(name, 1.0, 1.0, 0.0)
+    g, clamped = ag.goal(0.0)
+    assert clamped and g[0] == 0.0
+
+
+def test_next_period_jitter_bounds():
+    ag = _agent('turtle0', jitter=0.5)
+    rng = np.random.default_rng(0)
+    periods = [ag.next_period(rng) for _ in range(2000)]
+    assert 0.05 <= min(periods) < 0.06 and 0.14 < max(periods) <= 0.15
+    assert _agent('turtle0').next_period(rng) == 0.1
+
+
+def test_pose_problem():
+    assert distributed.pose_problem(1.0, 2.0, 'world', 'world', (0, 0, 11, 11)) is None
+    assert 'non-finite' in distributed.pose_problem(float('nan'), 2.0, 'world', 'world', None)
+    assert 'outside' in distributed.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11))
+    assert 'frame' in distributed.pose_problem(1.0, 2.0, 'map', 'world', None)
