@@ -12,7 +12,7 @@ Services ~set_formation, ~set_rotation (as the central node's: a bad request get
 and the reason). Monitoring only: subscribes <agent>/robot_pose of every agent and publishes
 ~shape_error (std_msgs/Float64, while every pose is fresh) and ~status
 (formation_stabilization/FormationStatus, latched; on every change and once a second of ROS
-time); sets ~started_at and ~reached_in as the central node does.
+time), as the central node does. Like it, it sets no parameter at run time.
 """
 import math
 import sys
@@ -93,7 +93,6 @@ class Coordinator:
             rospy.logwarn('set_formation refused: %s' % why)
             return SetFormationResponse(False, why)
         self._select(name, z, self.theta)
-        rospy.set_param('~formation', name)
         rospy.loginfo("formation set to '%s' (the agents follow %s)" % (name, self.active_pub.resolved_name))
         return SetFormationResponse(True, "formation '%s' active" % name)
 
@@ -105,7 +104,6 @@ class Coordinator:
             rospy.logwarn('set_rotation refused: %s' % why)
             return SetRotationResponse(False, why)
         self._select(self.name, self.z, theta)
-        rospy.set_param('~theta', theta)
         rospy.loginfo('formation rotated to %.4f rad (%.1f deg)' % (theta, math.degrees(theta)))
         return SetRotationResponse(True, 'rotation %.6f rad active' % theta)
 
@@ -117,7 +115,7 @@ class Coordinator:
         msg.formation, msg.theta, msg.change = self.name, self.theta, m.change
         msg.positions = [float(v) for v in self.z.reshape(-1)]
         msg.agents = list(self.cfg.agents)
-        msg.shape_error = m.error
+        msg.shape_error = m.error if m.started is not None else math.nan
         msg.started = rospy.Time.from_sec(m.started) if m.started is not None else rospy.Time()
         msg.reached = m.reached
         msg.reached_at = rospy.Time.from_sec(m.reached_at) if m.reached_at is not None else rospy.Time()
@@ -135,6 +133,7 @@ class Coordinator:
                 rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
                               % (self.last_tick.to_sec(), now.to_sec()))
                 m.forget()
+                self.last_status = None     # a status at once, stamped with the new time
             self.last_tick = now
             events = m.step(now.to_sec())
             silent = m.silent(now.to_sec())
@@ -143,12 +142,11 @@ class Coordinator:
                 rospy.logwarn('no robot_pose for more than %.1f s from: %s (the agents sensing them stop)'
                               % (self.cfg.stale_timeout, ', '.join(silent)))
             self.silent = silent
-            if 'started' in events:
-                rospy.set_param('~started_at', m.started)   # for benchmarks and tests, as the central node
             if 'reached' in events:
-                rospy.set_param('~reached_in', m.reached_at - m.started)
                 rospy.loginfo("formation '%s' reached in %.1f s (shape error %.3f m)"
                               % (self.name, m.reached_at - m.started, m.error))
+            if 'left' in events:
+                rospy.loginfo("formation '%s' left: shape error %.3f m" % (self.name, m.error))
             fresh = not m.waiting() and not silent
             err = m.error
             if changed or self.last_status is None or (now - self.last_status).to_sec() >= STATUS_PERIOD:
@@ -160,7 +158,7 @@ class Coordinator:
 
 def read_config():
     params = rospy.get_param('~', {})
-    known = set(config.REQUIRED) | set(config.DEFAULTS) | {'started_at', 'reached_in'}
+    known = set(config.REQUIRED) | set(config.DEFAULTS)
     for key in sorted(set(params) - known):
         rospy.logwarn('unknown parameter ~%s ignored' % key)
     try:

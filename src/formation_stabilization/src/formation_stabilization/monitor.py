@@ -57,9 +57,10 @@ class Monitor:
 
     def step(self, now):
         """One look at the formation at time ``now``; returns the list of what changed:
-        'started', 'reached' (with ``reached_at`` the time the error went under the tolerance
-        for good). The shape error is NaN until every pose is in; while an agent is silent it
-        is computed from the last poses but the formation is not counted as reached."""
+        'started' (the first look with every pose fresh), 'reached' (under the tolerance for
+        HOLD s; ``reached_at`` the time it went under), 'left' (over it again), as the central
+        node counts them. The shape error is NaN until every pose is in; while an agent is silent
+        it is computed from the last poses, and the formation neither starts nor is reached."""
         events = []
         if self.waiting():
             self.error = math.nan
@@ -73,6 +74,9 @@ class Monitor:
             events.append('started')
         if self.error >= self.tolerance:
             self.below_since = None
+            if self.reached:
+                self.reached, self.reached_at = False, None
+                events.append('left')
             return events
         if self.below_since is None:
             self.below_since = now

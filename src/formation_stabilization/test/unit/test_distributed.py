@@ -278,3 +278,23 @@ def test_pose_problem():
     assert 'non-finite' in distributed.pose_problem(float('nan'), 2.0, 'world', 'world', None)
     assert 'outside' in distributed.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11))
     assert 'frame' in distributed.pose_problem(1.0, 2.0, 'map', 'world', None)
+
+
+# --- the coordinator's monitor -------------------------------------------------------------------
+def test_monitor_started_reached_left_and_silent():
+    from formation_stabilization.monitor import HOLD, Monitor
+    m = Monitor(NAMES, tolerance=0.1, stale_timeout=2.0)
+    m.select(SQUARE, 0.0, counted=False)
+    assert m.step(0.0) == [] and math.isnan(m.error) and m.waiting() == NAMES
+    for k, name in enumerate(NAMES):
+        m.pose(k, *(SQUARE[k] + [4.0, 4.0]), 0.0)        # the square, translated: error 0
+    assert m.step(0.1) == ['started'] and m.error < 1e-12
+    assert m.step(0.1 + HOLD - 0.01) == []
+    assert m.step(0.1 + HOLD) == ['reached'] and m.reached_at == 0.1
+    m.pose(0, 9.0, 9.0, 1.2)
+    assert m.step(1.2) == ['left'] and not m.reached
+    m.pose(0, 4.0, 4.0, 1.3)
+    assert m.step(2.5) == [] and m.silent(2.5) == ['turtle1', 'turtle2', 'turtle3']
+    assert m.step(2.5 + HOLD + 1) == [] and not m.reached        # silent agents: never reached
+    m.select(LINE, 0.5)
+    assert m.change == 1 and m.started is None and not m.reached
