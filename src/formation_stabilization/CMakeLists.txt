@@ -40,8 +40,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # distributed mode (issue 13): no central node; the square and the line from the agents;
   # each agent's subscriptions are its neighbours'; a killed agent rejoins
-  # (the line: separate.test and rosbag_tests' live series 1 and 3 with distributed:=true)
-  add_rostest(test/e2e.test ARGS formation:=square seed:=1 distributed:=true jitter:=0.3)
+  # (the square and the line: separate.test and rosbag_tests' live series 1 and 3 with
+  # distributed:=true; by hand: rostest formation_stabilization e2e.test distributed:=true jitter:=0.3)
   add_rostest(test/agent.test)
   add_rostest(test/distributed.test)
   # each robot's nodes as a roslaunch of its own (robot.launch, ROS_NAMESPACE), one master
