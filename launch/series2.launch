@@ -17,6 +17,7 @@
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
   <arg name="safety" default="false" doc="the safety_filter between every controller and its robot"/>
   <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>
+  <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="exit_when_done" default="true" doc="the launch ends after the scenario summary"/>
   <include file="$(find formation_stabilization)/launch/series.launch" pass_all_args="true">
     <arg name="series" value="2"/>

@@ -12,7 +12,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
-  nodes/scenario nodes/lossy_relay nodes/safety_filter
+  nodes/scenario nodes/lossy_relay nodes/safety_filter nodes/robot_nodes
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -35,6 +35,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(seed 1 2 3)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
+  # every agent's pose_conv and first_turn_then_move in one process (robot_nodes): the same
+  # formations, also with lossy:=true (pose_conv remapped to robot_pose_sent)
+  add_rostest(test/e2e.test ARGS formation:=square seed:=1 one_process:=true)
+  add_rostest(test/e2e.test ARGS formation:=square seed:=2 one_process:=true lossy:=true)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test

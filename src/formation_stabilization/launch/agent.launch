@@ -3,7 +3,10 @@
        the localization's) pose into robot_pose, first_turn_then_move drives to the goal.
        lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers;
        safety:=true makes the controller publish cmd_vel_wanted, which the central safety_filter
-       turns into cmd_vel (formation.launch starts it). -->
+       turns into cmd_vel (formation.launch starts it).
+       one_process:=true: neither pose_conv nor first_turn_then_move is started here (the one
+       robot_nodes process hosts every agent's, robot_nodes.launch, with the same remaps), but
+       their parameters are set here all the same, where both kinds read them. -->
   <arg name="agent"/>
   <arg name="respawn" default="false"/>
   <arg name="lossy" default="false"/>
@@ -11,8 +14,10 @@
   <arg name="max_delay" default="0.3"/>
   <arg name="seed" default="0"/>
   <arg name="safety" default="false"/>
+  <arg name="one_process" default="false"/>
+  <arg name="separate" value="$(eval not one_process)"/>
   <group ns="$(arg agent)">
-    <node pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+    <node if="$(arg separate)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
       <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
     </node>
     <node if="$(arg lossy)" pkg="formation_stabilization" type="lossy_relay" name="lossy_relay"
@@ -23,11 +28,11 @@
       <param name="max_delay" value="$(arg max_delay)"/>
       <param name="seed" value="$(arg seed)"/>
     </node>
-    <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
+    <node if="$(arg separate)" pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
           respawn="$(arg respawn)">
       <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
-      <!-- turtlesim's world: a goal beyond it is not followed -->
-      <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     </node>
+    <!-- turtlesim's world: a goal beyond it is not followed -->
+    <rosparam ns="first_turn_then_move">workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
   </group>
 </launch>

@@ -17,6 +17,7 @@
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
   <arg name="safety" default="false" doc="the safety_filter between every controller and its robot"/>           <!-- safety_filter between every controller and its robot -->
   <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>   <!-- m between centres (formation_stabilization.safety.DEFAULTS) -->
+  <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -56,7 +57,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety)"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) one_process:=$(arg one_process)"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
         args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>

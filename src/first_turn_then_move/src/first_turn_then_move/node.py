@@ -2,37 +2,58 @@
 import math
 import sys
 import threading
+import time
 
 import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_srvs.srv import SetBool, SetBoolResponse
 
-from first_turn_then_move.control import (DEFAULTS, FirstTurnThenMove, quaternion_yaw,
-                                          validate_params)
-from first_turn_then_move.freshness import GOAL, POSE, Freshness
+from first_turn_then_move.control import FirstTurnThenMove, quaternion_yaw
+from first_turn_then_move.freshness import GOAL, POSE, Freshness, InputReport
+from first_turn_then_move.params import check_params, frame_name
 
-LOG_PERIOD = 5.0  # s between repeats of a throttled message
-
-
-def _frame(name):
-    # tf2 drops a leading slash from frame names; accept both spellings.
-    return name.lstrip('/')
+LOG_PERIOD = 5.0  # wall s between repeats of a throttled message (per object and kind)
+# wall s an input must stay stale, its publisher still there, before it is a warning: at 20x
+# real time a process starved for 50 ms lets the 1 s timeout pass, and at shutdown roslaunch
+# stops the nodes one after the other (measured: stale warnings in a healthy make demo)
+STALE_GRACE = 1.0
 
 
 class FirstTurnThenMoveNode(object):
-    """Feeds the latest fresh pose and goal to the controller at a fixed ROS-time rate."""
+    """Feeds the latest fresh pose and goal to the controller at a fixed ROS-time rate.
 
-    def __init__(self, controller, frame_id, timeout, workspace=None):
+    ``topics``: the names of robot_pose, goal and cmd_vel (relative by default: resolved in the
+    node's namespace, remappable); ``service``: the name of set_enabled. formation_stabilization's
+    one-process ``robot_nodes`` node gives each agent's object fully resolved names
+    (``/turtle2/goal``, ``/turtle2/first_turn_then_move/set_enabled``) and a ``label`` naming
+    the agent. tick() is called by the owner's loop (run_ticks).
+    """
+
+    def __init__(self, controller, frame_id, timeout, workspace=None, topics=None,
+                 service='~set_enabled', label='first_turn_then_move'):
+        names = dict(robot_pose='robot_pose', goal='goal', cmd_vel='cmd_vel')
+        names.update(topics or {})
         self.controller = controller
-        self.frame_id = _frame(frame_id)
+        self.frame_id = frame_name(frame_id)
         self.workspace = workspace
+        self.label = label
         self.lock = threading.Lock()
         self.fresh = Freshness(timeout)
-        self.pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
-        self.subs = [rospy.Subscriber('robot_pose', PoseStamped, self.on_pose, queue_size=1),
-                     rospy.Subscriber('goal', PoseStamped, self.on_goal, queue_size=1)]
+        self.report = InputReport(timeout, LOG_PERIOD, STALE_GRACE)
+        self._next_warn = {}
+        self.pub = rospy.Publisher(names['cmd_vel'], Twist, queue_size=1)
+        self.subs = {POSE: rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1),
+                     GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
         self.enabled = True
-        rospy.Service('~set_enabled', SetBool, self.on_set_enabled)
+        self.service = rospy.Service(service, SetBool, self.on_set_enabled)
+
+    def _warn_throttled(self, key, text):
+        # rospy's logwarn_throttle throttles per line of code, so in one process hosting many
+        # agents one agent's warning would hide the others': throttled here per object.
+        now = time.monotonic()
+        if now >= self._next_warn.get(key, 0.0):
+            self._next_warn[key] = now + LOG_PERIOD
+            rospy.logwarn('%s: %s' % (self.label, text))
 
     def on_set_enabled(self, req):
         """Pauses (publishes nothing, so that a person or another node may drive the robot) or
@@ -40,23 +61,23 @@ class FirstTurnThenMoveNode(object):
         with self.lock:
             self.enabled = bool(req.data)
             self.controller.reset()
-        rospy.loginfo('first_turn_then_move: %s' % ('resumed' if req.data else 'paused: cmd_vel left to others'))
+        rospy.loginfo('%s: %s' % (self.label, 'resumed' if req.data else 'paused: cmd_vel left to others'))
         return SetBoolResponse(True, 'enabled' if req.data else 'paused')
 
     def _accept(self, kind, msg):
-        if _frame(msg.header.frame_id) != self.frame_id:
-            rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: ignoring %s in frame %r '
-                                   '(expected %r)' % (kind, msg.header.frame_id, self.frame_id))
+        if frame_name(msg.header.frame_id) != self.frame_id:
+            self._warn_throttled(kind + ' frame', 'ignoring %s in frame %r (expected %r)'
+                                 % (kind, msg.header.frame_id, self.frame_id))
             return False
         p = msg.pose.position
         if not (math.isfinite(p.x) and math.isfinite(p.y)):
-            rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: ignoring %s with '
-                                   'non-finite position (%r, %r)' % (kind, p.x, p.y))
+            self._warn_throttled(kind + ' nan', 'ignoring %s with non-finite position (%r, %r)'
+                                 % (kind, p.x, p.y))
             return False
         ws = self.workspace
         if kind == GOAL and ws is not None and not (ws[0] <= p.x <= ws[2] and ws[1] <= p.y <= ws[3]):
-            rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: ignoring a goal outside the '
-                                   'workspace %s: (%.3f, %.3f)' % (list(ws), p.x, p.y))
+            self._warn_throttled('workspace', 'ignoring a goal outside the workspace %s: (%.3f, %.3f)'
+                                 % (list(ws), p.x, p.y))
             return False
         return True
 
@@ -66,8 +87,7 @@ class FirstTurnThenMoveNode(object):
         o = msg.pose.orientation
         yaw = quaternion_yaw(o.x, o.y, o.z, o.w)
         if yaw is None:
-            rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: ignoring pose with a '
-                                   'non-finite or zero quaternion')
+            self._warn_throttled('quaternion', 'ignoring pose with a non-finite or zero quaternion')
             return
         with self.lock:
             self.fresh.update(POSE, (msg.pose.position.x, msg.pose.position.y, yaw),
@@ -85,8 +105,8 @@ class FirstTurnThenMoveNode(object):
         with self.lock:
             self.fresh.clear()
             self.controller.reset()
-        rospy.logwarn('first_turn_then_move: ROS time moved backwards; dropped the stored pose '
-                      'and goal, waiting for fresh ones')
+        rospy.logwarn('%s: ROS time moved backwards; dropped the stored pose and goal, waiting '
+                      'for fresh ones' % self.label)
 
     def tick(self):
         """Compute and publish one command (zero unless both inputs are fresh)."""
@@ -94,7 +114,7 @@ class FirstTurnThenMoveNode(object):
         with self.lock:
             if not self.enabled:
                 return
-            values, problems, jumped = self.fresh.check(now)
+            values, states, jumped = self.fresh.states(now)
             if values is None:
                 self.controller.reset()
                 v = w = 0.0
@@ -103,13 +123,14 @@ class FirstTurnThenMoveNode(object):
                 (x, y, yaw), (gx, gy) = values[POSE], values[GOAL]
                 v, w = self.controller.step(x, y, yaw, gx, gy)
                 if self.controller.mode != mode:
-                    rospy.logdebug('first_turn_then_move: %s -> %s' % (mode, self.controller.mode))
+                    rospy.logdebug('%s: %s -> %s' % (self.label, mode, self.controller.mode))
         if jumped:
-            rospy.logwarn('first_turn_then_move: ROS time moved backwards; dropped the stored '
-                          'pose and goal, waiting for fresh ones')
-        elif problems:
-            rospy.logwarn_throttle(LOG_PERIOD, 'first_turn_then_move: zero velocity: %s'
-                                   % ', '.join(problems))
+            rospy.logwarn('%s: ROS time moved backwards; dropped the stored pose and goal, '
+                          'waiting for fresh ones' % self.label)
+        if not rospy.is_shutdown():   # inputs stopping at shutdown are no news
+            connected = {kind: sub.get_num_connections() > 0 for kind, sub in self.subs.items()}
+            for level, text in self.report.report(states, connected, time.monotonic()):
+                (rospy.logwarn if level == 'warn' else rospy.loginfo)('%s: %s' % (self.label, text))
         self.publish(v, w)
 
     def publish(self, v=0.0, w=0.0):
@@ -120,34 +141,30 @@ class FirstTurnThenMoveNode(object):
 
 def read_params():
     """Read and check the private params; logfatal each problem and exit(1) on any."""
-    params = {name: rospy.get_param('~' + name, default) for name, default in DEFAULTS.items()}
-    rate = rospy.get_param('~rate', 20.0)
-    timeout = rospy.get_param('~timeout', 1.0)
-    frame_id = rospy.get_param('~frame_id', 'world')
-    problems = validate_params(params)
-    for name, value in (('rate', rate), ('timeout', timeout)):
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            problems.append((name, 'must be a number, got %r' % (value,)))
-        elif not (math.isfinite(value) and value > 0):
-            problems.append((name, 'must be finite and > 0, got %r' % (value,)))
-    if not isinstance(frame_id, str) or not _frame(frame_id):
-        problems.append(('frame_id', 'must be a non-empty frame name, got %r' % (frame_id,)))
-    workspace = rospy.get_param('~workspace', None)
-    if workspace is not None:
-        ok = (isinstance(workspace, list) and len(workspace) == 4
-              and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in workspace)
-              and workspace[0] < workspace[2] and workspace[1] < workspace[3])
-        if not ok:
-            problems.append(('workspace', 'must be [xmin, ymin, xmax, ymax] with finite numbers, '
-                             'xmin < xmax and ymin < ymax, got %r' % (workspace,)))
+    values, problems, warnings = check_params(lambda name, default: rospy.get_param('~' + name, default))
     if problems:
         for name, reason in problems:
-            rospy.logfatal('first_turn_then_move: bad parameter ~%s: %s' % (name, reason))
+            rospy.logfatal('first_turn_then_move: bad parameter %s: %s' % (name, reason))
         sys.exit(1)
-    if params['angular_gain'] / rate >= 2.0:
-        rospy.logwarn('first_turn_then_move: ~angular_gain / ~rate = %.2f >= 2: the sampled '
-                      'heading loop overshoots and may oscillate' % (params['angular_gain'] / rate))
-    return params, float(rate), float(timeout), frame_id, workspace
+    for text in warnings:
+        rospy.logwarn('first_turn_then_move: ' + text)
+    return values
+
+
+def run_ticks(nodes, rate_hz):
+    """Call tick() of every one of ``nodes`` at ``rate_hz`` (ROS time) until shutdown; a jump
+    of ROS time backwards drops what each had stored."""
+    rate = rospy.Rate(rate_hz)
+    while not rospy.is_shutdown():
+        for node in nodes:
+            node.tick()
+        try:
+            rate.sleep()
+        except rospy.ROSTimeMovedBackwardsException:
+            for node in nodes:
+                node.time_jumped()
+        except rospy.ROSInterruptException:
+            break
 
 
 def main():
@@ -176,12 +193,4 @@ def main():
     rospy.loginfo('first_turn_then_move: %s at %.1f Hz, caps %.2f m/s %.2f rad/s, frame %s'
                   % (rospy.get_namespace(), rate_hz, params['max_linear'],
                      params['max_angular'], frame_id))
-    rate = rospy.Rate(rate_hz)
-    while not rospy.is_shutdown():
-        node.tick()
-        try:
-            rate.sleep()
-        except rospy.ROSTimeMovedBackwardsException:
-            node.time_jumped()
-        except rospy.ROSInterruptException:
-            break
+    run_ticks([node], rate_hz)

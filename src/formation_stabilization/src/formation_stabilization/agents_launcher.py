@@ -6,7 +6,9 @@ and replaces itself with ``roslaunch`` on it. roslaunch then owns those nodes: r
 and a clean stop on Ctrl-C (the parent roslaunch's SIGINT reaches this process).
 
 Usage (from a launch file): launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]
-each name:=value is passed on to every agent.launch include. --sim is checked here, so that a
+each name:=value is passed on to every agent.launch include ;
+one_process:=true also includes robot_nodes.launch once: one process for every agent's
+pose_conv and first_turn_then_move. --sim is checked here, so that a
 launch file given an unknown simulator stops at once with a message saying so.
 """
 import os
@@ -48,11 +50,12 @@ def main(argv=None):
             sys.stderr.write('launch_agents: argument %r is not name:=value\n' % a)
             sys.exit(2)
         args.append(tuple(a.split(':=', 1)))
-    agent_launch = os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'launch', 'agent.launch')
+    launch_dir = os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'launch')
+    agent_launch = os.path.join(launch_dir, 'agent.launch')
     fd, out = tempfile.mkstemp(prefix='agents-', suffix='.launch',
                                dir=os.environ.get('ROS_LOG_DIR') or None)
     with os.fdopen(fd, 'w') as f:
-        f.write(agents_launch_xml(agents, agent_launch, args))
+        f.write(agents_launch_xml(agents, agent_launch, args, os.path.join(launch_dir, 'robot_nodes.launch')))
     # A node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
     # machine) is escalated in seconds, not roslaunch's default 15 + 2 s: the parent roslaunch
     # waits for this one, and a user's Ctrl-C should stop everything promptly.

@@ -1,29 +1,55 @@
-"""ROS node wrapping pose_conv.conversion: turtlesim/Pose -> PoseStamped + tf."""
+"""ROS node wrapping pose_conv.conversion: turtlesim/Pose -> PoseStamped + tf.
+
+``PoseConv`` is also hosted, once per agent, by formation_stabilization's one-process
+``robot_nodes`` node: it then gets fully resolved names (``/turtle2/pose``, ...) and reads its
+parameters from where this node reads its own (``/turtle2/pose_conv/...``).
+"""
+import time
+
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from turtlesim.msg import Pose
 
-from pose_conv.conversion import child_frame_from_namespace, turtle_pose_to_pose3d
+from pose_conv.conversion import turtle_pose_to_pose3d
+from pose_conv.params import check_params
+
+LOG_PERIOD = 5.0  # wall s between repeats of a throttled message (per object, not per code line)
 
 
 class PoseConv(object):
-    """Republishes each turtlesim Pose as a stamped robot pose and a tf transform."""
+    """Republishes each turtlesim Pose as a stamped robot pose and a tf transform.
 
-    def __init__(self, frame_id, child_frame_id, publish_tf):
+    ``pose_topic``/``robot_pose_topic``: the names subscribed and published (relative by
+    default: resolved in the node's namespace, remappable). ``broadcaster``: a shared
+    tf2_ros.TransformBroadcaster (one is made when None and ``publish_tf``). ``label`` starts
+    every log line (the one-process node names the agent there).
+    """
+
+    def __init__(self, frame_id, child_frame_id, publish_tf, pose_topic='pose',
+                 robot_pose_topic='robot_pose', broadcaster=None, label='pose_conv'):
         self.frame_id = frame_id
         self.child_frame_id = child_frame_id
         self.publish_tf = publish_tf
-        self.pub = rospy.Publisher('robot_pose', PoseStamped, queue_size=10)
-        self.broadcaster = tf2_ros.TransformBroadcaster() if publish_tf else None
+        self.label = label
+        self._next_warn = 0.0
+        self.pub = rospy.Publisher(robot_pose_topic, PoseStamped, queue_size=10)
+        if publish_tf:
+            self.broadcaster = broadcaster or tf2_ros.TransformBroadcaster()
+        else:
+            self.broadcaster = None
         self._last_tf_stamp = None
-        self.sub = rospy.Subscriber('pose', Pose, self.on_pose, queue_size=10)
+        self.sub = rospy.Subscriber(pose_topic, Pose, self.on_pose, queue_size=10)
 
     def on_pose(self, msg):
         try:
             (x, y, z), (qx, qy, qz, qw) = turtle_pose_to_pose3d(msg.x, msg.y, msg.theta)
         except ValueError as err:
-            rospy.logwarn_throttle(5.0, 'pose_conv: dropping pose: %s' % err)
+            # rospy's logwarn_throttle throttles per line of code: one process hosting many
+            # agents would then show only one agent's warning. Throttled here per object.
+            if time.monotonic() >= self._next_warn:
+                self._next_warn = time.monotonic() + LOG_PERIOD
+                rospy.logwarn('%s: dropping pose: %s' % (self.label, err))
             return
         stamp = rospy.Time.now()
         out = PoseStamped()
@@ -59,17 +85,13 @@ def main():
       ~publish_tf (bool, default true): broadcast the transform on /tf.
     """
     rospy.init_node('pose_conv')
-    frame_id = rospy.get_param('~frame_id', 'world')
-    child = rospy.get_param('~child_frame_id', child_frame_from_namespace(rospy.get_namespace()))
-    publish_tf = rospy.get_param('~publish_tf', True)
-    for name, value in (('~frame_id', frame_id), ('~child_frame_id', child)):
-        if not isinstance(value, str) or not value.strip('/'):
-            rospy.logfatal('pose_conv: parameter %s must be a non-empty frame name, got %r'
-                           % (name, value))
-            raise SystemExit(1)
-    if not isinstance(publish_tf, bool):
-        rospy.logfatal('pose_conv: parameter ~publish_tf must be a bool, got %r' % (publish_tf,))
+    values, problems = check_params(lambda name, default: rospy.get_param('~' + name, default),
+                                   rospy.get_namespace())
+    for p in problems:
+        rospy.logfatal('pose_conv: ' + p)
+    if problems:
         raise SystemExit(1)
+    frame_id, child, publish_tf = values
     PoseConv(frame_id, child, publish_tf)
     rospy.loginfo('pose_conv: %spose -> %srobot_pose (frame %s)%s'
                   % (rospy.get_namespace(), rospy.get_namespace(), frame_id,
