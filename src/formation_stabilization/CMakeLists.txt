@@ -39,6 +39,10 @@ if(CATKIN_ENABLE_TESTING)
   # formations, also with lossy:=true (pose_conv remapped to robot_pose_sent)
   add_rostest(test/e2e.test ARGS formation:=square seed:=1 one_process:=true)
   add_rostest(test/e2e.test ARGS formation:=square seed:=2 one_process:=true lossy:=true)
+  # ... and the same names, parameters and services as the separate nodes
+  foreach(one_process true false)
+    add_rostest(test/robot_names.test ARGS one_process:=${one_process})
+  endforeach()
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test
