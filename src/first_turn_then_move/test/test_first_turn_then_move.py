@@ -12,7 +12,7 @@ import rosgraph
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped, Twist
-from rosgraph_msgs.msg import Clock
+from rosgraph_msgs.msg import Clock, Log
 
 NODE = 'first_turn_then_move'
 
@@ -246,6 +246,66 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
         finally:
             sim['run'] = False
             rospy.set_param('/use_sim_time', False)
+            p.send_signal(signal.SIGINT)
+            try:
+                p.communicate(timeout=30.0)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+    def test_8_console_quiet_when_healthy_warns_on_a_stale_pose(self):
+        # Start-up (inputs missing) is INFO once; a pose stale while its publisher is still
+        # there is a WARN; a goal whose publisher left (its node stopped, as at shutdown) is
+        # INFO, not a warning.
+        logs, lock = [], threading.Lock()
+
+        def on_log(m):
+            if m.name == '/console/' + NODE:
+                with lock:
+                    logs.append((time.monotonic(), m.level, m.msg))
+        rosout = rospy.Subscriber('/rosout', Log, on_log)
+        feed = Feeder('/console/')
+        p = self._run_node('/console', '_timeout:=0.5')
+
+        def wait_log(pred, timeout):
+            end = time.monotonic() + timeout
+            while time.monotonic() < end:
+                with lock:
+                    hit = [x for x in logs if pred(x)]
+                if hit:
+                    return hit[0]
+                time.sleep(0.05)
+            return None
+        try:
+            # wall-clock bounds of failures only: a node started on a loaded machine took over 10 s
+            self.assertIsNotNone(wait_log(lambda x: 'zero velocity until pose and goal arrive' in x[2], 60.0),
+                                 'no start-up line')
+            time.sleep(1.5)                      # still missing: said once only
+            feed.pose, feed.goal = (1.0, 1.0, 0.0), (9.0, 1.0)
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=30.0), 'never drove')
+            with lock:
+                self.assertEqual([x[1] for x in logs if x[1] >= Log.WARN], [], 'a warning in a healthy start')
+                self.assertEqual(len([x for x in logs if 'until pose and goal arrive' in x[2]]), 1)
+                self.assertTrue(all(x[1] == Log.INFO for x in logs if 'arrive' in x[2]))
+            feed.pose = None                     # the publisher stays, its poses stop
+            t0 = time.monotonic()
+            hit = wait_log(lambda x: x[0] > t0 and x[1] == Log.WARN and 'pose stale' in x[2], 15.0)
+            self.assertIsNotNone(hit, 'a pose stale mid-run was not a warning')
+            self.assertGreater(hit[0] - t0, 0.5 + 0.8, 'warned within the grace')   # timeout 0.5 s + grace 1 s
+            feed.pose = (1.0, 1.0, 0.0)
+            self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=15.0), 'did not resume')
+            self.assertIsNotNone(wait_log(lambda x: x[0] > t0 and 'pose fresh again' in x[2], 15.0))
+            feed.goal = None                     # now the goal's publisher leaves
+            time.sleep(0.2)
+            feed.goal_pub.unregister()
+            t1 = time.monotonic()
+            self.assertIsNotNone(wait_log(lambda x: x[0] > t1 and x[1] == Log.INFO and 'goal stopped' in x[2], 15.0),
+                                 'a goal whose publisher left was not said')
+            time.sleep(2.0)
+            with lock:
+                self.assertEqual([x[2] for x in logs if x[0] > t1 and x[1] >= Log.WARN], [],
+                                 'a goal whose publisher left gave a warning')
+        finally:
+            rosout.unregister()
             p.send_signal(signal.SIGINT)
             try:
                 p.communicate(timeout=30.0)

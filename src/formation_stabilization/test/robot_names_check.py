@@ -86,11 +86,10 @@ class RobotNames(unittest.TestCase):
 
     def wait_for(self, pred, what, timeout=60.0):
         end = min(self.deadline, time.monotonic() + timeout)
-        while time.monotonic() < end:
-            if pred():
-                return
+        while not pred():
+            if time.monotonic() >= end:
+                self.fail(what)
             time.sleep(0.1)
-        self.fail(what)
 
     def test_2_each_agent_reads_its_own_parameters(self):
         def fastest(a):

@@ -104,6 +104,7 @@ class Spawner:
                 pass
         with self.lock:
             poses = [self.last[a] for a in names]
+        spawned = []
         for name, (x, y, theta) in zip(names, poses):
             try:
                 spawn(x, y, theta, name)
@@ -112,7 +113,13 @@ class Spawner:
                     fatal('the simulator refused to spawn agent %r of the configuration: %s' % (name, e))
                 rospy.logerr('spawn_agents: could not spawn %s again: %s' % (name, e))
                 continue
-            rospy.loginfo('spawned %s at x=%.3f y=%.3f theta=%.3f' % (name, x, y, theta))
+            # the simulator logs every spawn with its pose: one summary line here
+            rospy.logdebug('spawned %s at x=%.3f y=%.3f theta=%.3f' % (name, x, y, theta))
+            spawned.append(name)
+        if spawned:
+            rospy.loginfo('spawn_agents: spawned %d agent%s%s' % (
+                len(spawned), '' if len(spawned) == 1 else 's',
+                ' (%s)' % ', '.join(spawned) if len(spawned) <= 8 else ''))
         with self.lock:
             now = time.monotonic()
             self.seen.update((a, now) for a in names)
