@@ -111,6 +111,8 @@ def one_run(n, one_process, tick, window, rtf, limit=300.0):
         master = rosgraph.Master('/bench_one_process')
         while not all_up(master, cfg['agents'], one_process):
             if time.monotonic() - t0 > limit or proc.poll() is not None:
+                print('run failed: %s' % ('roslaunch exited' if proc.poll() is not None else 'not up in %.0f s' % limit),
+                      file=sys.stderr)
                 return None
             time.sleep(0.1)
         startup = time.monotonic() - t0
@@ -121,7 +123,8 @@ def one_run(n, one_process, tick, window, rtf, limit=300.0):
         cpu = (sum(cpu_seconds(p) for p, _ in procs) - before) / (time.monotonic() - w0)
         rss = sum(peak_rss_mb(p) for p, _ in procs)
         return {'startup_s': startup, 'cpu_cores': cpu, 'peak_rss_mb': rss, 'processes': len(procs)}
-    except OSError:     # a process gone meanwhile
+    except OSError as e:     # a process gone meanwhile
+        print('run failed: %s' % e, file=sys.stderr)
         return None
     finally:
         stop_roslaunch(proc)

@@ -35,14 +35,12 @@ if(CATKIN_ENABLE_TESTING)
   foreach(seed 1 2 3)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
-  # every agent's pose_conv and first_turn_then_move in one process (robot_nodes): the same
-  # formations, also with lossy:=true (pose_conv remapped to robot_pose_sent)
+  # every agent's pose_conv and first_turn_then_move in one process (robot_nodes): the square
   add_rostest(test/e2e.test ARGS formation:=square seed:=1 one_process:=true)
-  add_rostest(test/e2e.test ARGS formation:=square seed:=2 one_process:=true lossy:=true)
-  # ... and the same names, parameters and services as the separate nodes
-  foreach(one_process true false)
-    add_rostest(test/robot_names.test ARGS one_process:=${one_process})
-  endforeach()
+  # ... with the same names, parameters and services as the separate nodes, remaps included
+  add_rostest(test/robot_names.test ARGS one_process:=false)
+  add_rostest(test/robot_names.test ARGS one_process:=true)
+  add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test

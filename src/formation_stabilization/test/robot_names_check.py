@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest: every agent's robot-side topics, services and parameters have the same names with
 one_process:=true (one robot_nodes process) as with separate pose_conv and first_turn_then_move
-nodes; each agent's parameters are read where the separate nodes read theirs (turtle2's lower
+nodes, agent.launch's remaps (lossy:=true, safety:=true) included; each agent's parameters are read where the separate nodes read theirs (turtle2's lower
 speed cap holds for turtle2 only), and set_enabled pauses one agent only."""
 import threading
 import time
@@ -14,8 +14,13 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import SetBool
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
-# what the separate nodes of agent a publish (pub), subscribe (sub) and offer (srv), resolved
-EXPECTED = {('sub', 'pose'), ('pub', 'robot_pose'), ('sub', 'robot_pose'), ('sub', 'goal'), ('pub', 'cmd_vel'),
+
+
+def expected(lossy, safety):
+    """What the separate nodes of an agent publish (pub), subscribe (sub) and offer (srv), relative
+    to the agent's namespace, with agent.launch's remaps for lossy:=true and safety:=true."""
+    return {('sub', 'pose'), ('pub', 'robot_pose_sent' if lossy else 'robot_pose'), ('sub', 'robot_pose'),
+            ('sub', 'goal'), ('pub', 'cmd_vel_wanted' if safety else 'cmd_vel'),
             ('srv', 'first_turn_then_move/set_enabled')}
 
 
@@ -29,12 +34,14 @@ class RobotNames(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.one_process = rospy.get_param('~one_process')
+        cls.expected = expected(rospy.get_param('~lossy'), rospy.get_param('~safety'))
+        cls.cmd_vel = 'cmd_vel_wanted' if rospy.get_param('~safety') else 'cmd_vel'   # the controllers' output
         cls.deadline = time.monotonic() + rospy.get_param('~wall_limit', 240.0)
         cls.master = rosgraph.Master(rospy.get_name())
         cls.lock = threading.Lock()
         cls.cmds = {a: [] for a in AGENTS}
         for a in AGENTS:
-            rospy.Subscriber('/%s/cmd_vel' % a, Twist, cls._on_cmd, a)
+            rospy.Subscriber('/%s/%s' % (a, cls.cmd_vel), Twist, cls._on_cmd, a)
 
     @classmethod
     def _on_cmd(cls, msg, agent):
@@ -59,14 +66,14 @@ class RobotNames(unittest.TestCase):
                             holders.update(mine)
                             if mine:
                                 got[a].add((role, name[len(prefix):]))
-            if all(EXPECTED <= got[a] for a in AGENTS):
+            if all(self.expected <= got[a] for a in AGENTS):
                 return got, holders
             time.sleep(0.5)
 
     def test_1_same_names_as_separate_nodes(self):
         got, holders = self.state()
         for a in AGENTS:
-            self.assertEqual(got[a], EXPECTED, a)
+            self.assertEqual(got[a], self.expected, a)
         expected_holders = ({'/robot_nodes'} if self.one_process else
                             {'/%s/%s' % (a, n) for a in AGENTS for n in ('pose_conv', 'first_turn_then_move')})
         self.assertEqual(holders, expected_holders)
