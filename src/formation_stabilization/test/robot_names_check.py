@@ -3,6 +3,8 @@
 one_process:=true (one robot_nodes process) as with separate pose_conv and first_turn_then_move
 nodes, agent.launch's remaps (lossy:=true, safety:=true) included; each agent's parameters are read where the separate nodes read theirs (turtle2's lower
 speed cap holds for turtle2 only), and set_enabled pauses one agent only."""
+import os
+import subprocess
 import threading
 import time
 import unittest
@@ -125,6 +127,27 @@ class RobotNames(unittest.TestCase):
             self.assertTrue(set_enabled(True).success)
         t1 = time.monotonic()
         self.wait_for(lambda: any(c[0] > t1 for c in self.cmds['turtle1']), 'turtle1 did not resume', 30.0)
+
+    def test_4_bad_configuration_is_fatal_naming_the_parameter(self):
+        rospy.set_param('/turtle9/first_turn_then_move/rate', -1.0)
+        rospy.set_param('/turtle9/pose_conv/publish_tf', 'yes')
+        env = dict(os.environ, PATH='/usr/bin:/bin:' + os.environ.get('PATH', ''))
+        for args, names in (
+                (['_agents:=[turtle9]'], ['/turtle9/first_turn_then_move/rate', '/turtle9/pose_conv/publish_tf']),
+                (['_agents:=[turtle8]', '_pose_conv_remap:={cmd_vel: x}'], ['~pose_conv_remap']),
+                (['_agents:=[turtle8, turtle8]'], ['~agents']),
+                (['_agents:=[turtle8]', '_tick:=sometimes'], ['~tick'])):
+            p = subprocess.Popen(['rosrun', 'formation_stabilization', 'robot_nodes', '__name:=robot_nodes_bad']
+                                 + args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                                 universal_newlines=True)
+            try:
+                out, _ = p.communicate(timeout=60.0)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                self.fail('robot_nodes with %s did not exit' % args)
+            self.assertEqual(p.returncode, 1, out)
+            for name in names:
+                self.assertIn(name, out)
 
 
 if __name__ == '__main__':
