@@ -19,6 +19,7 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
   <exec_depend>pose_conv</exec_depend>
   <exec_depend>first_turn_then_move</exec_depend>
   <exec_depend>headless_turtlesim</exec_depend>
