@@ -32,7 +32,8 @@
           respawn="$(arg respawn)">
       <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
     </node>
-    <!-- turtlesim's world: a goal beyond it is not followed -->
+    <!-- turtlesim's world (headless_turtlesim.kinematics.WORLD; a launch file needs the literal):
+         a goal beyond it is not followed -->
     <rosparam ns="first_turn_then_move">workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
   </group>
 </launch>

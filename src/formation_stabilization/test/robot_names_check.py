@@ -15,6 +15,8 @@ import rostest
 from geometry_msgs.msg import Twist
 from std_srvs.srv import SetBool
 
+from headless_turtlesim.kinematics import WORLD
+
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 
 
@@ -91,7 +93,7 @@ class RobotNames(unittest.TestCase):
         tf_expected = {'/robot_nodes'} if self.one_process else {'/%s/pose_conv' % a for a in AGENTS}
         self.assertTrue(tf_pubs and tf_expected <= set(tf_pubs[0]), 'every pose_conv publishes /tf')
         for a in AGENTS:   # the parameters agent.launch sets, where both kinds read them
-            self.assertEqual(rospy.get_param('/%s/first_turn_then_move/workspace' % a)[2], 11.088889)
+            self.assertAlmostEqual(rospy.get_param('/%s/first_turn_then_move/workspace' % a)[2], WORLD, places=5)
 
     def wait_for(self, pred, what, timeout=60.0):
         end = min(self.deadline, time.monotonic() + timeout)
