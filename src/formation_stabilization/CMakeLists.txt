@@ -13,7 +13,7 @@ catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
   nodes/scenario nodes/lossy_relay nodes/safety_filter nodes/formation_agent nodes/formation_coordinator
-  nodes/agent_params
+  nodes/agent_params nodes/robot_nodes
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # the env-loader of machines.launch (an install space: env_loader:=<prefix>/lib/formation_stabilization/robot_env.sh)
@@ -46,6 +46,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/distributed.test)
   # each robot's nodes as a roslaunch of its own (robot.launch, ROS_NAMESPACE), one master
   add_rostest(test/separate.test)
+  # every agent's pose_conv and first_turn_then_move in one process (robot_nodes): the square
+  add_rostest(test/e2e.test ARGS formation:=square seed:=1 one_process:=true)
+  # ... with the same names, parameters and services as the separate nodes, remaps included
+  add_rostest(test/robot_names.test ARGS one_process:=false)
+  add_rostest(test/robot_names.test ARGS one_process:=true)
+  add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test

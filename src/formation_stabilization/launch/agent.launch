@@ -6,7 +6,10 @@
        turns into cmd_vel (formation.launch starts it).
        distributed:=true adds this agent's formation_agent, which computes its own goal from its
        neighbours' robot_pose; agent_params (YAML: neighbours, h, rate, ... of this agent only)
-       configures it (launch_agents cuts it out of the config). -->
+       configures it (launch_agents cuts it out of the config).
+       one_process:=true: neither pose_conv nor first_turn_then_move is started here (the one
+       robot_nodes process hosts every agent's, robot_nodes.launch, with the same remaps), but
+       their parameters are set here all the same, where both kinds read them. -->
   <arg name="agent"/>
   <arg name="respawn" default="false"/>
   <arg name="lossy" default="false"/>
@@ -18,8 +21,10 @@
   <arg name="agent_params" default="{}"/>
   <arg name="jitter" default="0.0"/>      <!-- the agent's period is 1/rate times U(1 - jitter, 1 + jitter) -->
   <arg name="coordinator" default="/formation_stabilization"/>   <!-- whose active_formation it follows -->
+  <arg name="one_process" default="false"/>
+  <arg name="separate" value="$(eval not one_process)"/>
   <group ns="$(arg agent)">
-    <node pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+    <node if="$(arg separate)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
       <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
     </node>
     <node if="$(arg lossy)" pkg="formation_stabilization" type="lossy_relay" name="lossy_relay"
@@ -30,11 +35,9 @@
       <param name="max_delay" value="$(arg max_delay)"/>
       <param name="seed" value="$(arg seed)"/>
     </node>
-    <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
+    <node if="$(arg separate)" pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
           respawn="$(arg respawn)">
       <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
-      <!-- turtlesim's world: a goal beyond it is not followed -->
-      <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
     </node>
     <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
           respawn="$(arg respawn)">
@@ -44,5 +47,8 @@
       <rosparam subst_value="true">$(arg agent_params)</rosparam>
       <param name="jitter" value="$(arg jitter)"/>
     </node>
+    <!-- turtlesim's world (headless_turtlesim.kinematics.WORLD; a launch file needs the literal):
+         a goal beyond it is not followed -->
+    <rosparam ns="first_turn_then_move">workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
   </group>
 </launch>

@@ -20,6 +20,7 @@
   <arg name="distributed" default="false" doc="one formation_agent per robot (its row of the config only) and the formation_coordinator, no central formation node"/>
   <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
+  <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -67,7 +68,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) distributed:=$(arg distributed) jitter:=$(arg jitter)"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process)"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
         args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>
