@@ -15,6 +15,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>headless_turtlesim</exec_depend>   <!-- simulate.py: the turtle's step (kinematics) -->
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

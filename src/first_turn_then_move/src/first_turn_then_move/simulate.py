@@ -1,17 +1,12 @@
-"""ROS-free closed-loop simulation of the controller on turtlesim's unicycle kinematics."""
+"""ROS-free closed-loop simulation of the controller on turtlesim's unicycle kinematics
+(headless_turtlesim.kinematics.unicycle_step, the one definition of a turtle's step)."""
 import math
 
 from first_turn_then_move.control import FirstTurnThenMove
+from headless_turtlesim.kinematics import DT, unicycle_step
 
-SIM_DT = 0.016      # s, turtlesim's fixed step
 COMMAND_DT = 0.05   # s, the node's default 20 Hz
-
-
-def unicycle_step(x, y, theta, v, w, dt=SIM_DT):
-    """One turtlesim step: theta += w*dt wrapped to [-pi, pi), then move along the new heading."""
-    theta = theta + w * dt
-    theta -= 2.0 * math.pi * math.floor((theta + math.pi) / (2.0 * math.pi))
-    return x + math.cos(theta) * v * dt, y + math.sin(theta) * v * dt, theta
+SIM_DT = DT         # s, turtlesim's fixed step
 
 
 def simulate(x, y, theta, goal_x, goal_y, controller=None, max_time=120.0,

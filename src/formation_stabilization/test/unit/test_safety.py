@@ -150,10 +150,12 @@ def test_head_on_keeps_distance_and_passes():
 
 
 def test_head_on_without_bias_deadlocks():
-    # the same scene with the deadlock rule off: safe, but stuck (why the bias exists)
+    # the same scene with the deadlock rule off: safe, but stuck (why the bias exists). Along y:
+    # a heading of pi is not kept exactly by turtlesim's step (its PI is 3.14159265, the wrap
+    # moves it by 4e-9), and that asymmetry alone would break the tie.
     f = SafetyFilter(bias=0.0)
-    start = [[3.0, 5.5, 0.0], [8.0, 5.5, math.pi]]
-    goals = [[8.0, 5.5], [3.0, 5.5]]
+    start = [[5.5, 3.0, math.pi / 2], [5.5, 8.0, -math.pi / 2]]
+    goals = [[5.5, 8.0], [5.5, 3.0]]
     history = drive(f, start, towards(goals), 30.0)
     assert min_distance(history) >= DEFAULTS['safety_distance']
     assert np.hypot(*(history[-1][:, :2] - goals).T).max() > 2.0

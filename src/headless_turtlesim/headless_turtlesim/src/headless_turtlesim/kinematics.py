@@ -24,6 +24,14 @@ def normalize_angle(theta):
     return theta - 2 * PI * np.floor((theta + PI) / (2 * PI))
 
 
+def unicycle_step(x, y, theta, v, w, dt=DT):
+    """One turtle's step in world coordinates, driven by (v, w): the same arithmetic as
+    Swarm.step (turn first, then move along the new heading), without walls or the command
+    timeout. The ROS-free models (first_turn_then_move.simulate) step turtles with it."""
+    theta = float(normalize_angle(theta + w * dt))
+    return x + math.cos(theta) * v * dt, y + math.sin(theta) * v * dt, theta
+
+
 def valid(*values):
     """True if every value is a finite number no larger in magnitude than LIMIT."""
     for v in values:

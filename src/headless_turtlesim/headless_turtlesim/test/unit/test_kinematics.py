@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from headless_turtlesim.kinematics import (CENTER, DT, PI, WALL_WARNING, WORLD, Swarm,
+from headless_turtlesim.kinematics import (CENTER, DT, PI, WALL_WARNING, WORLD, Swarm, unicycle_step,
                                            normalize_angle, valid)
 
 
@@ -178,3 +178,17 @@ def test_big_angular_velocity_stays_in_range():
         s.step(now=(k + 1) * DT)
         assert -PI <= s.pose(0)[2] < PI
     assert np.isfinite(s.theta).all()
+
+
+def test_unicycle_step_is_the_swarm_step():
+    """The scalar step of the ROS-free models is the simulator's, to the last bit."""
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        x, y = rng.uniform(2, 9, 2)
+        theta, v, w = rng.uniform(-math.pi, math.pi), rng.uniform(-2, 2), rng.uniform(-3, 3)
+        sw = Swarm()
+        sw.add(x, y, theta, 0.0)
+        sw.command(0, v, 0.0, w, 0.0)
+        sw.step(0.0)
+        got = unicycle_step(x, y, theta, v, w)
+        assert got == pytest.approx(sw.pose(0)[:3], abs=1e-12)
