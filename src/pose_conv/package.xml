@@ -22,4 +22,5 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>tf2_msgs</test_depend>
+  <test_depend>first_turn_then_move</test_depend>   <!-- quaternion_yaw, the inverse of yaw_to_quaternion -->
 </package>

@@ -15,11 +15,6 @@ def yaw_to_quaternion(yaw):
     return (0.0, 0.0, qz, qw)
 
 
-def quaternion_to_yaw(qx, qy, qz, qw):
-    """Return the yaw (radians, in [-pi, pi]) of a quaternion, ignoring roll and pitch."""
-    return math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-
-
 def is_finite_pose(x, y, theta):
     """True when every component of a turtle pose is a finite number."""
     return all(math.isfinite(v) for v in (x, y, theta))

@@ -4,8 +4,9 @@ import math
 import pytest
 from hypothesis import given, strategies as st
 
-from pose_conv.conversion import (child_frame_from_namespace, is_finite_pose,
-                                  quaternion_to_yaw, turtle_pose_to_pose3d, yaw_to_quaternion)
+from first_turn_then_move.control import quaternion_yaw   # the one quaternion -> yaw
+from pose_conv.conversion import (child_frame_from_namespace, is_finite_pose, turtle_pose_to_pose3d,
+                                  yaw_to_quaternion)
 
 finite = st.floats(allow_nan=False, allow_infinity=False, min_value=-1e6, max_value=1e6)
 
@@ -22,7 +23,7 @@ def test_quaternion_is_unit_and_round_trips(yaw):
     q = yaw_to_quaternion(yaw)
     assert math.fsum(c * c for c in q) == pytest.approx(1.0)
     assert q[3] >= 0.0
-    back = quaternion_to_yaw(*q)
+    back = quaternion_yaw(*q)
     assert math.remainder(back - yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)
 
 
