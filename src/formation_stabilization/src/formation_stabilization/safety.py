@@ -116,9 +116,13 @@ def _solve_qp_cvxopt(p, q, g, h):
         sol = solvers.qp(matrix(p), matrix(q), matrix(g), matrix(h))
     except (ValueError, ArithmeticError):
         return None
+    x = None if sol['x'] is None else np.array(sol['x']).ravel()
     if sol['status'] != 'optimal':
-        return None
-    return np.array(sol['x']).ravel()
+        # 'unknown': cvxopt stopped at its iteration limit (seen on two robots by a wall, with
+        # u = 0 feasible). Its last iterate is taken when it is feasible.
+        if x is None or not np.all(np.isfinite(x)) or (np.asarray(g) @ x - np.asarray(h)).max() > 1e-7:
+            return None
+    return x
 
 
 def _solve_qp_scipy(p, q, g, h):
@@ -292,6 +296,8 @@ class SafetyFilter:
                 m = 2 * len(free)
                 self.qps += 1
                 x = self.solve_qp(2.0 * np.eye(m), -2.0 * u_nom[free].ravel(), g, b)
+                if x is None and self.solve_qp is not _solve_qp_scipy:
+                    x = _solve_qp_scipy(2.0 * np.eye(m), -2.0 * u_nom[free].ravel(), g, b)  # a second opinion
                 if x is not None:
                     u[free] = x.reshape(-1, 2)
                     break

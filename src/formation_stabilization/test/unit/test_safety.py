@@ -51,6 +51,17 @@ def scenes(draw):
     return f, poses, wanted
 
 
+def test_qp_at_its_iteration_limit_by_a_wall_is_not_infeasible():
+    """Found by hypothesis: cvxopt ends 'unknown' here (two robots, one by the bottom wall);
+    u = 0 is feasible, so no robot may be stopped."""
+    f = SafetyFilter()
+    poses = np.array([[1.09960938, 0.5, 0.0], [1.5, 1.5, -2.0]])
+    wanted = np.array([[0.15649414, 0.0], [0.25, 1.5]])
+    r = f.filter(poses, wanted)
+    assert r.stopped == []
+    assert barrier_violations(f, poses, r.cmd) == []
+
+
 @st.composite
 def crowded(draw):
     """Robots packed into a 2.5 m square, so that many constraints are active."""
