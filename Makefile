@@ -20,7 +20,7 @@ PYSRC   := conftest.py $(shell find $(PKGDIRS) bench tools -name '*.py' -not -pa
 OUT     := $(WS)/out
 JOBS    ?= 2
 
-.PHONY: all deps build test test-fresh unit lint rostest demo bench bags pictures clean
+.PHONY: all deps build test test-fresh unit lint rostest demo bench bags pictures picture clean
 all: build
 
 deps:
@@ -70,6 +70,11 @@ bags: build
 
 pictures: build
 	$(ROSENV); for b in rosbag_tests/bags/series*.bag; do rosrun rosbag_tests plot_bag $$b $${b%.bag}.png; done
+
+# rviz's view of a live square.launch (Xvfb + rviz + a screen grab): doc/rviz.png (on the way) and
+# doc/rviz_reached.png (the square reached), the README's pictures.
+picture: build
+	$(ROSENV); $(PY) tools/rviz_picture.py --out $(WS)/doc
 
 clean:
 	rm -rf build devel install out

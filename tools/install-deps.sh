@@ -15,11 +15,15 @@ PKGS=(
   python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-rosmsg
   python3-rosgraph python3-rospkg python3-genpy
   python3-std-msgs python3-geometry-msgs python3-std-srvs python3-rosgraph-msgs
-  python3-tf2-ros python3-tf2-msgs
+  python3-tf2-ros python3-tf2-msgs python3-visualization-msgs
+  # rviz:=true, and make picture (rviz under Xvfb, a screenshot through python3-pil's XCB grab)
+  rviz xvfb
   # third-party Python
   python3-numpy python3-yaml python3-pil python3-matplotlib python3-scipy python3-cvxopt
   # tests
   python3-pytest python3-hypothesis python3-pyflakes
+  # the C++ (roscpp) client's rostest: catkin's add_rostest_gtest
+  libgtest-dev
 )
 if [ "${1:-}" = --list ]; then printf '%s\n' "${PKGS[@]}"; exit 0; fi
 missing=()

@@ -13,12 +13,12 @@ catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME}_node nodes/spawn_agents nodes/launch_agents
   nodes/scenario nodes/lossy_relay nodes/safety_filter nodes/formation_agent nodes/formation_coordinator
-  nodes/agent_params nodes/robot_nodes
+  nodes/agent_params nodes/robot_nodes nodes/formation_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # the env-loader of machines.launch (an install space: env_loader:=<prefix>/lib/formation_stabilization/robot_env.sh)
 install(PROGRAMS scripts/robot_env.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -54,6 +54,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
+  # rviz's markers against the formation node's state: the report's graph with safety circles,
+  # and eight.yaml's digraph (arrows) without
+  add_rostest(test/markers.test)
+  add_rostest(test/markers.test ARGS config:=${PROJECT_SOURCE_DIR}/config/eight.yaml safety_distance:=0)
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test
   # seed:=24) are not in make test yet: the simulator does not wait for the filter, so on a
   # loaded machine a starved filter leaves turtlesim a stale command for up to its 1 s timeout

@@ -20,6 +20,8 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <exec_depend>pose_conv</exec_depend>
   <exec_depend>first_turn_then_move</exec_depend>
   <exec_depend>headless_turtlesim</exec_depend>
@@ -34,6 +36,7 @@
   <exec_depend>python3-cvxopt</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>rosnode</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 </package>

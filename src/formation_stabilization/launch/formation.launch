@@ -21,6 +21,7 @@
   <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
+  <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -69,6 +70,16 @@
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_stabilization" type="launch_agents" name="agents" required="true" output="screen"
         args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process)"/>
+
+  <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
+  <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"
+        output="screen" respawn="$(arg respawn)">
+    <rosparam command="load" file="$(arg config)" ns="formation_config"/>
+    <param if="$(eval arg('config') == arg('default_config'))" name="formation_config/formation" value="$(arg formation)"/>
+    <param if="$(arg safety)" name="safety_distance" value="$(arg safety_distance)"/>  <!-- circles -->
+  </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" respawn="$(arg respawn)"
+        args="-d $(find formation_stabilization)/rviz/formation.rviz"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
         args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>
