@@ -74,8 +74,7 @@
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"
         output="screen" respawn="$(arg respawn)">
-    <rosparam command="load" file="$(arg config)" ns="formation_config"/>
-    <param if="$(eval arg('config') == arg('default_config'))" name="formation_config/formation" value="$(arg formation)"/>
+    <!-- the config and state are the formation node's (its parameters and ~status) -->
     <param if="$(arg safety)" name="safety_distance" value="$(arg safety_distance)"/>  <!-- circles -->
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" respawn="$(arg respawn)"

@@ -11,9 +11,7 @@ circles; after set_formation and set_rotation the slots follow; an agent whose p
 its markers deleted, and gets them back when its poses come back.
 
 Private parameters: ~config (the formation config the launch loaded, YAML path),
-~safety_distance (what the markers node was given), ~stale_timeout (its timeout),
-~stand_in_status (true: the formation node does not publish ~status yet, so this test publishes
-what it would, from the config and the service calls the test makes).
+~safety_distance (what the markers node was given), ~stale_timeout (its timeout).
 """
 import math
 import threading
@@ -77,22 +75,6 @@ class MarkersTest(unittest.TestCase):
         rospy.wait_for_service('/formation_stabilization/set_formation', timeout=30)
         cls.set_formation = rospy.ServiceProxy('/formation_stabilization/set_formation', SetFormation)
         cls.set_rotation = rospy.ServiceProxy('/formation_stabilization/set_rotation', SetRotation)
-        cls.stand_in = None
-        if rospy.get_param('~stand_in_status', False):
-            cls.stand_in = rospy.Publisher('/formation_stabilization/status', FormationStatus, queue_size=1,
-                                           latch=True)
-            cls.publish_status(cls.cfg['formation'], float(cls.cfg.get('theta', 0.0)))
-
-    @classmethod
-    def publish_status(cls, formation, theta):
-        """The stand-in's status (only the fields formation_markers reads are filled)."""
-        if cls.stand_in is None:
-            return
-        st = FormationStatus(formation=formation, theta=theta, agents=cls.agents)
-        st.header.stamp = rospy.Time.now()
-        st.header.frame_id = 'world'
-        st.positions = [float(v) for row in cls.cfg['formations'][formation] for v in row]
-        cls.stand_in.publish(st)
 
     @classmethod
     def _on_markers(cls, msg):
@@ -235,7 +217,6 @@ class MarkersTest(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         r = self.set_rotation(theta=math.pi / 2)
         self.assertTrue(r.success, r.message)
-        self.publish_status(others[0], math.pi / 2)
         self.wait_for(lambda: self.status.formation == others[0] and abs(self.status.theta - math.pi / 2) < 1e-9,
                       what='the status of the new formation')
         self.wait_for(self.slots_match, what='the slots of the rotated %s' % others[0])

@@ -6,12 +6,15 @@ centroid: where the formation would settle), each goal, the sensing graph's edge
 one-way edges), each robot's heading and name and, with ``~safety_distance`` > 0, its safety
 circle. An agent without a fresh robot_pose has its markers deleted (DELETE of its keys); at
 shutdown every marker is deleted. The formation and rotation come from the formation node's
-latched status; until one arrives, from the config.
+latched status; until one arrives, from its parameters.
+
+The formation config (agents, adjacency, formations, formation, theta, stale_timeout, frame_id,
+workspace) is the formation node's own: read from its parameters on the parameter server (the
+launch files load the config there, once) and checked as that node checks them.
 
 Private parameters (defaults):
-    ~formation_config  the formation node's parameters (the same YAML, loaded here by the launch
-                       files): agents, adjacency, formations, formation, theta, stale_timeout,
-                       frame_id, workspace; checked as the formation node checks them (required)
+    ~formation_node    name of the formation node, whose parameters hold the config
+                       (formation_stabilization, resolved in this node's namespace)
     ~rate              marker updates per second, ROS time (5.0)
     ~stale_timeout     s without a robot_pose (or goal) after which an agent's markers (its
                        goal) are deleted (the config's stale_timeout, 2.0)
@@ -22,7 +25,7 @@ Private parameters (defaults):
     ~frame_id          frame of robot_pose, goal and the markers (the config's, world)
 
 Subscribes (relative names): <agent>/robot_pose and <agent>/goal (geometry_msgs/PoseStamped),
-formation_stabilization/status (formation_stabilization/FormationStatus). Publishes ~markers
+<formation_node>/status (formation_stabilization/FormationStatus). Publishes ~markers
 (visualization_msgs/MarkerArray) at ~rate.
 """
 import math
@@ -74,7 +77,7 @@ def delete_marker(key, frame_id, stamp):
 class MarkersNode:
     """Latest pose and goal of every agent, the formation's state; one MarkerArray per tick."""
 
-    def __init__(self, cfg, opts):
+    def __init__(self, cfg, opts, status_topic):
         self.cfg = cfg
         self.opts = opts
         self.agents = cfg.agents
@@ -93,8 +96,7 @@ class MarkersNode:
         self.pub_lock = threading.Lock()
         self.tracker = markers.Tracker()
         self.pub = rospy.Publisher('~markers', MarkerArray, queue_size=2)
-        self.subs = [rospy.Subscriber('formation_stabilization/status', FormationStatus, self.on_status,
-                                      queue_size=5)]
+        self.subs = [rospy.Subscriber(status_topic, FormationStatus, self.on_status, queue_size=5)]
         for i, a in enumerate(self.agents):
             self.subs.append(rospy.Subscriber('%s/robot_pose' % a, PoseStamped, self.on_pose, i, queue_size=1))
             self.subs.append(rospy.Subscriber('%s/goal' % a, PoseStamped, self.on_goal, i, queue_size=1))
@@ -185,12 +187,22 @@ def _number(problems, name, value, low, strict):
 
 
 def read_params():
-    """The formation config and the node's own parameters, checked: logfatal naming each bad
-    one, then exit 1."""
+    """The formation node's config and this node's own parameters, checked: logfatal naming
+    each bad one, then exit 1. Returns (config, options, the formation node's resolved name)."""
+    node = rospy.get_param('~formation_node', 'formation_stabilization')
+    if not isinstance(node, str) or not node.strip('/'):
+        rospy.logfatal('formation_markers: bad parameter ~formation_node: must be a node name, got %r' % (node,))
+        sys.exit(1)
+    node = rospy.resolve_name(node)
+    params = rospy.get_param(node, None)
+    if not isinstance(params, dict):
+        rospy.logfatal('formation_markers: bad parameter ~formation_node: no formation config under %s '
+                       '(the formation node\'s parameters)' % node)
+        sys.exit(1)
     try:
-        cfg = config.from_params(rospy.get_param('~formation_config', {}), dim=2)
+        cfg = config.from_params(params, dim=2)
     except config.ConfigError as e:
-        rospy.logfatal('formation_markers: bad parameter ~formation_config/%s: %s' % (e.param, e.reason))
+        rospy.logfatal('formation_markers: bad formation config %s/%s: %s' % (node, e.param, e.reason))
         sys.exit(1)
     problems = []
     opts = {'rate': _number(problems, 'rate', rospy.get_param('~rate', 5.0), 0.0, True),
@@ -214,14 +226,14 @@ def read_params():
         for name, reason in problems:
             rospy.logfatal('formation_markers: bad parameter ~%s: %s' % (name, reason))
         sys.exit(1)
-    return cfg, opts
+    return cfg, opts, node
 
 
 def main():
     """Runs the formation_markers node until shutdown (see the module docstring)."""
     rospy.init_node('formation_markers')
-    cfg, opts = read_params()
-    node = MarkersNode(cfg, opts)
+    cfg, opts, formation_node = read_params()
+    node = MarkersNode(cfg, opts, formation_node + '/status')
     rospy.on_shutdown(node.stop)
     rospy.loginfo('formation_markers: %d agents, %d graph edges, %s on %s at %.0f Hz'
                   % (cfg.n, len(node.edges), 'safety circles %.2f m' % (opts['safety_distance'] / 2)

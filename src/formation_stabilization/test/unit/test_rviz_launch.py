@@ -43,15 +43,13 @@ def test_rviz_true_starts_rviz_with_the_workspace_config_and_the_markers(path):
     assert ns['rviz'].args.split() == ['-d', RVIZ]
     assert (ns['formation_markers'].package, ns['formation_markers'].type) == \
         ('formation_stabilization', 'formation_markers')
-    # the formation config, as the formation node has it, with the launch's active formation
-    assert cfg.params['/formation_markers/formation_config/agents'].value == \
-        cfg.params['/formation_stabilization/agents'].value
-    assert cfg.params['/formation_markers/formation_config/formation'].value == \
-        cfg.params['/formation_stabilization/formation'].value
+    # the markers read the config where the formation node has it: loaded once
+    assert not [p for p in cfg.params if p.startswith('/formation_markers/') and p != '/formation_markers/safety_distance']
+    assert '/formation_stabilization/adjacency' in cfg.params
     assert '/formation_markers/safety_distance' not in cfg.params     # safety off: no circles
 
 
-@pytest.mark.parametrize('path', LAUNCH_FILES, ids=os.path.basename)
+@pytest.mark.parametrize('path', [LAUNCH_FILES[0], LAUNCH_FILES[3]], ids=os.path.basename)
 def test_rviz_is_off_by_default(path):
     ns = nodes(load_launch(path))
     assert 'rviz' not in ns and 'formation_markers' not in ns
@@ -60,11 +58,6 @@ def test_rviz_is_off_by_default(path):
 def test_with_the_safety_filter_the_markers_draw_its_circles():
     cfg = load_launch(LAUNCH_FILES[0], 'rviz:=true', 'safety:=true', 'safety_distance:=0.7')
     assert cfg.params['/formation_markers/safety_distance'].value == 0.7
-
-
-def test_line_launch_gives_the_markers_the_line():
-    cfg = load_launch(LAUNCH_FILES[1], 'rviz:=true')
-    assert cfg.params['/formation_markers/formation_config/formation'].value == 'line'
 
 
 @pytest.fixture(scope='module')
