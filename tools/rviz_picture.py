@@ -5,7 +5,9 @@ Starts a virtual X server (Xvfb, Mesa's software OpenGL), runs
 ``roslaunch formation_stabilization square.launch rviz:=true`` on a private master with that
 display, and grabs the screen (python3-pil's XCB grab) twice: while the turtles are on their way
 (the shape error down to --midway of its first value: slots, goals and graph apart from the
-robots) and once the square is reached (held 1 s under the formation node's reached_tolerance).
+robots) and once the formation node's status says the square is reached. At --real-time-factor
+1 by default: rviz renders with llvmpipe on the CPU, and on a loaded machine it lags the
+simulation (seen: 18 s of simulated time behind at 2x, load average 26 on 2 cores).
 The screen is the size of the rviz window of rviz/formation.rviz, so the grab is the window.
 Stops everything it started. Writes OUT/rviz.png and OUT/rviz_reached.png.
 """
@@ -67,7 +69,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--out', default='doc', help='folder of the PNGs (default doc/)')
     ap.add_argument('--seed', type=int, default=0)
-    ap.add_argument('--real-time-factor', type=float, default=2.0)
+    ap.add_argument('--real-time-factor', type=float, default=1.0)
     ap.add_argument('--midway', type=float, default=0.5, help='first picture at this share of the first '
                     'shape error (default 0.5)')
     ap.add_argument('--wall-limit', type=float, default=300.0)
@@ -89,44 +91,55 @@ def main():
 
 
 def watch(launch, display, out, args):
+    import math
     import rospy
     from std_msgs.msg import Float64
+    from formation_stabilization.status import StatusWatcher
     deadline = time.monotonic() + args.wall_limit
     if not wait_for_launch(launch):
         print('picture: roslaunch did not come up', file=sys.stderr)
         return 1
     rospy.init_node('rviz_picture', disable_signals=True)
-    tol = rospy.get_param('/formation_stabilization/reached_tolerance', 0.1)
+    status = StatusWatcher('/formation_stabilization/status')
+    # on the way: the shape error (every update) down to --midway of its first value
     cond = threading.Condition()
-    state = {'first': None, 'err': None, 'below': None, 'midway': False, 'reached': False}
+    errors = []
 
     def on_error(msg):
-        now = rospy.get_time()
         with cond:
-            state['err'] = msg.data
-            if state['first'] is None:
-                state['first'] = msg.data
-            state['midway'] |= msg.data <= args.midway * state['first']
-            state['below'] = (state['below'] or now) if msg.data < tol else None
-            state['reached'] |= state['below'] is not None and now - state['below'] >= 1.0
+            if math.isfinite(msg.data):
+                errors.append(msg.data)
             cond.notify_all()
     rospy.Subscriber('/formation_stabilization/shape_error', Float64, on_error)
-    for key, name in (('midway', 'rviz.png'), ('reached', 'rviz_reached.png')):
-        with cond:
-            ok = cond.wait_for(lambda: state[key] or launch.poll() is not None,
-                               timeout=max(0.0, deadline - time.monotonic()))
-        if not ok or not state[key]:
-            print('picture: the square was not %s (last shape error %s)' % (key, state['err']), file=sys.stderr)
-            return 1
-        path = os.path.join(out, name)
-        image = grab(display, path, settle=1.0)
-        drawn = drawn_fraction(image)
-        print('picture: %s at t=%.1f s simulated, shape error %.2f m (%.1f %% of the screen drawn)'
-              % (path, rospy.get_time(), state['err'], 100 * drawn))
-        if drawn < 0.002:
-            print('picture: rviz drew nothing in %s' % path, file=sys.stderr)
-            return 1
-    return 0
+
+    def left():
+        return max(0.0, deadline - time.monotonic())
+    with cond:
+        cond.wait_for(lambda: (errors and errors[-1] <= args.midway * errors[0]) or launch.poll() is not None,
+                      timeout=left())
+        midway = bool(errors) and errors[-1] <= args.midway * errors[0]
+    if not midway:
+        print('picture: the shape error never came down to %g of its first value' % args.midway, file=sys.stderr)
+        return 1
+    if not shoot(display, os.path.join(out, 'rviz.png'), 'on the way, shape error %.2f m' % errors[-1]):
+        return 1
+    st = status.wait(lambda s: s.reached or launch.poll() is not None, left())
+    if st is None or not st.reached:
+        print('picture: the square was not reached', file=sys.stderr)
+        return 1
+    return 0 if shoot(display, os.path.join(out, 'rviz_reached.png'),
+                      '%s reached in %.1f s simulated' % (st.formation, st.reached_in)) else 1
+
+
+def shoot(display, path, what):
+    """Grabs the screen into ``path`` and checks that rviz drew something."""
+    image = grab(display, path, settle=2.0)
+    drawn = drawn_fraction(image)
+    print('picture: %s (%s; %.1f %% of the screen in colour)' % (path, what, 100 * drawn))
+    if drawn < 0.002:
+        print('picture: rviz drew nothing in %s' % path, file=sys.stderr)
+        return False
+    return True
 
 
 if __name__ == '__main__':
