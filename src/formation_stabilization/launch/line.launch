@@ -22,6 +22,7 @@
   <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
+  <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
   <include file="$(find formation_stabilization)/launch/formation.launch" pass_all_args="true">
     <arg name="formation" value="line"/>
   </include>
