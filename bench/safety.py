@@ -32,7 +32,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 from formation_stabilization import closed_loop, safety  # noqa: E402
-from formation_stabilization.launching import spawn_poses  # noqa: E402
+from formation_stabilization.placement import spawn_poses  # noqa: E402
 from headless_turtlesim.kinematics import CENTER  # noqa: E402
 
 CONFIG = os.path.join(ROOT, 'src', 'formation_stabilization', 'config')

@@ -21,7 +21,7 @@ import numpy as np
 
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
 from formation_stabilization import algorithm
-from formation_stabilization.launching import spawn_poses
+from formation_stabilization.placement import spawn_poses
 from formation_stabilization.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
 
 

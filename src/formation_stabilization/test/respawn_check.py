@@ -18,7 +18,7 @@ from turtlesim.msg import Pose
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_check import wait_formation  # noqa: E402
-from formation_stabilization.spawner import at_default_pose  # noqa: E402
+from formation_stabilization.spawn_agents import at_default_pose  # noqa: E402
 
 VICTIMS = ['/turtle2/first_turn_then_move', '/turtle0/pose_conv', '/formation_stabilization', '/turtlesim']
 SIMULATOR = '/turtlesim'

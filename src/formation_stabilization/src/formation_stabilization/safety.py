@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from formation_stabilization.launching import WORLD
+from headless_turtlesim.kinematics import WORLD
 
 # One place for the filter's tuning; the node reads the same names as private params.
 DEFAULTS = dict(

@@ -4,7 +4,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from formation_stabilization.launching import WORLD
+from headless_turtlesim.kinematics import WORLD
 
 
 

@@ -2,8 +2,10 @@
 import numpy as np
 import pytest
 
-from formation_stabilization.launching import WORLD, agents_launch_xml, spawn_poses
-from formation_stabilization.lossy import LossyLink
+from formation_stabilization.launch_agents import agents_launch_xml
+from formation_stabilization.placement import spawn_poses
+from headless_turtlesim.kinematics import WORLD
+from formation_stabilization.lossy_link import LossyLink
 from formation_stabilization.series import drive_away_target, top_left_slot
 
 

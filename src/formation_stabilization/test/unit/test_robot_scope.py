@@ -1,12 +1,12 @@
 """Unit tests of the one-process robot_nodes' naming (robot_scope) and of the generated agents
-launch file (launching.agents_launch_xml)."""
+launch file (launch_agents.agents_launch_xml)."""
 import json
 import xml.etree.ElementTree as ET
 
 import pytest
 
 from formation_stabilization import robot_scope
-from formation_stabilization.launching import agents_launch_xml
+from formation_stabilization.launch_agents import agents_launch_xml
 
 
 def test_names_are_the_separate_nodes_names_resolved_in_the_agent_namespace():

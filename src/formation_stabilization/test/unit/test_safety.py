@@ -250,7 +250,7 @@ def test_turn_first_livelock_is_broken():
     import os
     import yaml
     from formation_stabilization import closed_loop
-    from formation_stabilization.launching import spawn_poses
+    from formation_stabilization.placement import spawn_poses
     here = os.path.dirname(os.path.abspath(__file__))
     with open(os.path.join(here, '..', '..', 'config', 'default.yaml')) as fh:
         cfg = yaml.safe_load(fh)

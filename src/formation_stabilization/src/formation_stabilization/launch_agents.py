@@ -11,15 +11,16 @@ one_process:=true also includes robot_nodes.launch once: one process for every a
 pose_conv and first_turn_then_move. --sim is checked here, so that a
 launch file given an unknown simulator stops at once with a message saying so.
 """
+import json
 import os
 import sys
 import tempfile
 
 import rospkg
 import yaml
+from xml.sax.saxutils import quoteattr
 
 from formation_stabilization import config, distributed
-from formation_stabilization.launching import agents_launch_xml
 
 SIMULATORS = ('headless', 'turtlesim')
 
@@ -34,6 +35,43 @@ def agent_params_args(cfg):
         return None
     return {name: [('agent_params', yaml.safe_dump(row, default_flow_style=True).strip())]
             for name, row in rows.items()}
+
+
+def _true(value):
+    """roslaunch's reading of a bool arg."""
+    return str(value).strip().lower() in ('true', '1')
+
+
+# the args of robot_nodes.launch that launch_agents passes on (the rest are agent.launch's only)
+ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety')
+
+
+def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, per_agent=None):
+    """A launch file that includes ``agent_launch`` once per agent with ``agent:=<name>`` and the
+    given extra (name, value) args; ``per_agent`` {name: [(arg, value), ...]} adds args of one
+    agent's own (its formation_agent's parameters, in distributed mode). With
+    ``one_process:=true`` among the args it also includes ``robot_nodes_launch`` once, for all
+    agents (the args of it that are among ``args`` passed on); agent.launch then starts no
+    pose_conv or controller of its own."""
+    args = list(args)
+    lines = ['<launch>']
+    for name in agents:
+        lines.append('  <include file=%s>' % quoteattr(agent_launch))
+        lines.append('    <arg name="agent" value=%s/>' % quoteattr(name))
+        for k, v in list(args) + list((per_agent or {}).get(name, ())):
+            lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+        lines.append('  </include>')
+    if _true(dict(args).get('one_process', 'false')):
+        if robot_nodes_launch is None:
+            raise ValueError('one_process:=true needs the robot_nodes launch file')
+        lines.append('  <include file=%s>' % quoteattr(robot_nodes_launch))
+        lines.append('    <arg name="agents" value=%s/>' % quoteattr(json.dumps(list(agents))))
+        for k, v in args:
+            if k in ROBOT_NODES_ARGS:
+                lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+        lines.append('  </include>')
+    lines.append('</launch>')
+    return '\n'.join(lines) + '\n'
 
 
 def main(argv=None):

@@ -1,5 +1,5 @@
 """The lossy_relay node: forwards geometry_msgs/PoseStamped from ``in`` to ``out`` through a
-lossy, laggy link (formation_stabilization.lossy), to show the formation still forms when poses
+lossy, laggy link (formation_stabilization.lossy_link), to show the formation still forms when poses
 are lost and late (the paper proves convergence under such partial asynchrony).
 
 Private parameters:
@@ -15,7 +15,7 @@ import zlib
 import rospy
 from geometry_msgs.msg import PoseStamped
 
-from formation_stabilization.lossy import LossyLink
+from formation_stabilization.lossy_link import LossyLink
 
 
 def main():

@@ -35,7 +35,7 @@ from turtlesim.msg import Pose
 from turtlesim.srv import Kill, SetPen, Spawn, TeleportAbsolute
 
 from first_turn_then_move.control import quaternion_yaw
-from formation_stabilization.launching import spawn_poses
+from formation_stabilization.placement import spawn_poses
 from formation_stabilization.status import configured_agents
 from headless_turtlesim.kinematics import CENTER
 
