@@ -32,6 +32,9 @@
         name="turtlesim" output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="snapshot_path" value="$(arg snapshot_path)"/>
+    <!-- keep pace with the drivers: no step more than one control period (the controllers' and
+         the safety filter's 20 Hz) past any driven turtle's last cmd_vel -->
+    <param name="pace" value="0.05"/>
   </node>
   <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
         output="screen" respawn="$(arg respawn)" required="$(arg required)"/>

@@ -27,6 +27,14 @@ class SimTime(unittest.TestCase):
         c = rospy.wait_for_message('/clock', Clock, timeout=20).clock
         self.assertEqual(c.to_nsec() % 16000000, 0)    # whole 16 ms steps
 
+    def test_the_clock_loopback_is_dropped_only_with_the_internals(self):
+        # the internal path unsubscribes the simulator from its own /clock; the public one keeps it
+        import rosgraph
+        _, subs, _ = rosgraph.Master('/test_sim_time').getSystemState()
+        clock_subs = dict((t, n) for t, n in subs).get('/clock', [])
+        public = rospy.get_param('~public_api', False)
+        self.assertEqual('/turtlesim' in clock_subs, public, clock_subs)
+
     def test_start_up_turtles(self):
         p = rospy.wait_for_message('/leader/pose', Pose, timeout=20)
         self.assertAlmostEqual(p.x, 1.0, places=5)

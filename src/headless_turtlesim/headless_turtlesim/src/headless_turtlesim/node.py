@@ -5,11 +5,9 @@ import os
 import random
 import threading
 import time
-import warnings
 
 import rospkg
 import rospy
-import rospy.impl.simtime
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Empty, EmptyResponse, Trigger, TriggerResponse
@@ -20,6 +18,8 @@ from turtlesim.srv import (Kill, KillResponse, SetPen, SetPenResponse, Spawn, Sp
 
 from headless_turtlesim import png
 from headless_turtlesim.kinematics import CENTER, DT, WALL_WARNING, WORLD, Swarm, valid
+from headless_turtlesim.pacing import Pacer
+from headless_turtlesim.rospy_internals import Internals
 from headless_turtlesim.raster import DEFAULT_BACKGROUND, DEFAULT_PEN, DEFAULT_WIDTH, Canvas
 
 SPAWN_MARGIN = 1.0    # metres kept free along the walls by ~random_spawn
@@ -60,11 +60,12 @@ class Turtle:
         # On wall time, turtlesim's queue of 1. Under sim time, lockstep (see Simulator.__init__):
         # every pose reaches every subscriber, and one that cannot keep up slows simulated time
         # instead of losing poses; a queued publisher also cost 4x the step rate with subscribers.
-        queue = None if sim.sim_time else 1
-        with warnings.catch_warnings():
-            warnings.simplefilter('ignore')      # rospy warns about queue_size=None
-            self.pose_pub = rospy.Publisher(name + '/pose', Pose, queue_size=queue)
-            self.color_pub = rospy.Publisher(name + '/color_sensor', Color, queue_size=queue)
+        if sim.sim_time:
+            self.pose_pub = sim.internals.unqueued_publisher(name + '/pose', Pose)
+            self.color_pub = sim.internals.unqueued_publisher(name + '/color_sensor', Color)
+        else:
+            self.pose_pub = rospy.Publisher(name + '/pose', Pose, queue_size=1)
+            self.color_pub = rospy.Publisher(name + '/color_sensor', Color, queue_size=1)
         self.cmd_sub = rospy.Subscriber(name + '/cmd_vel', Twist, self._on_cmd, sim, queue_size=1)
         self.services = [
             rospy.Service(name + '/set_pen', SetPen, lambda req: sim.set_pen(self, req)),
@@ -81,6 +82,8 @@ class Turtle:
                                    '(linear.x=%g, linear.y=%g, angular.z=%g)' % (self.name, vx, vy, w))
             return
         self.cmd = (vx, vy, w, sim.now())
+        if sim.pacer is not None:
+            sim.pacer.commanded(self, sim.step_count)
 
     def close(self):
         """Withdraw every topic and service of this turtle."""
@@ -102,8 +105,12 @@ class Request:
 class Simulator:
     """turtlesim's frame: the turtles, the canvas, the services and the tick loop."""
 
-    def __init__(self, sim_time, real_time_factor, snapshot_path, initial):
+    def __init__(self, sim_time, real_time_factor, snapshot_path, initial, pace=0.0, pace_timeout=1.0,
+                 internals=None):
         self.sim_time = sim_time
+        self.internals = internals or Internals()
+        # Pacing (sim time only): no step more than `pace` past any driven turtle's last command.
+        self.pacer = Pacer(pace, DT, pace_timeout) if sim_time and pace > 0 else None
         self.factor = real_time_factor
         self.snapshot_path = snapshot_path
         self.initial = initial
@@ -123,9 +130,7 @@ class Simulator:
             # thread per subscriber and yields the GIL (time.sleep(0)) each time, which halved the
             # step rate. The price: a subscriber that stops reading without disconnecting stalls
             # the simulation once its socket buffer is full (sim time then waits for it).
-            with warnings.catch_warnings():
-                warnings.simplefilter('ignore')      # rospy warns about queue_size=None
-                self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=None)
+            self.clock_pub = self.internals.unqueued_publisher('/clock', Clock)
         self.clock_msg = Clock()
         self.thread = threading.Thread(target=self._loop, name='turtlesim_step', daemon=True)
 
@@ -138,8 +143,10 @@ class Simulator:
     def _call(self, fn):
         req = Request(fn)
         self.requests.append(req)
+        if self.pacer is not None:
+            self.pacer.wake()           # a paced step thread runs requests while it waits
         while not req.done.wait(0.1):
-            if self.stop.is_set() or rospy.core.is_shutdown_requested():
+            if self.stop.is_set() or rospy.is_shutdown():
                 raise rospy.ServiceException('turtlesim is shutting down')
         if req.error is not None:
             raise req.error
@@ -184,6 +191,8 @@ class Simulator:
                 self.turtles.pop(i)
                 self.swarm.remove(i)
                 t.close()
+                if self.pacer is not None:
+                    self.pacer.forget(t)
                 return True
         return False
 
@@ -304,6 +313,10 @@ class Simulator:
             if cmd is not t.applied:
                 t.applied = cmd
                 sw.command(i, *cmd)
+                if self.pacer is not None and cmd is not None:
+                    # counted from the step before the one that first applies it (the callback's
+                    # stamp may be one step later when it raced the step thread)
+                    self.pacer.commanded(t, self.step_count - 1)
             if t.teleports:
                 for kind, args in t.teleports:
                     x0, y0 = sw.x[i], sw.yq[i]
@@ -324,14 +337,13 @@ class Simulator:
                     t.last_warn = wall
                     rospy.logwarn(WALL_WARNING % (x, yq))
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
+        subscribed = self.internals.subscribed   # publish() costs ~20 us even to nobody
         for i, (t, p) in enumerate(zip(turtles, sw.poses())):
-            # publish() costs ~20 us even to nobody, get_num_connections() ~2 us (a lock): with
-            # 100 turtles these add up, so read rospy's copy-on-write connection list directly.
-            if t.pose_pub.impl.connections:
+            if subscribed(t.pose_pub):
                 m = t.pose_msg
                 m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
                 t.pose_pub.publish(m)
-            if t.color_pub.impl.connections:
+            if subscribed(t.color_pub):
                 c = t.color_msg
                 c.r, c.g, c.b = canvas.pixel(xs[i], yqs[i])
                 t.color_pub.publish(c)
@@ -352,7 +364,7 @@ class Simulator:
             else:
                 self._loop_wall()
         except Exception as e:
-            if self.stop.is_set() or rospy.core.is_shutdown_requested():
+            if self.stop.is_set() or rospy.is_shutdown():
                 return          # publishers close under us at shutdown
             rospy.logfatal('turtlesim step loop failed: %r' % e)
             rospy.signal_shutdown('step loop failed')
@@ -383,12 +395,21 @@ class Simulator:
         period = DT / self.factor if self.factor > 0 else 0.0
         t0, k0 = time.monotonic(), 0
         clock = self.clock_msg
+        pacer, set_time = self.pacer, self.internals.set_time
         while not self.stop.is_set():
+            if pacer is not None and not pacer.may_step(self.step_count):
+                for t, why in pacer.wait(self.step_count, self._commanded_by_anyone, self.stop, self._drain):
+                    rospy.loginfo('pacing: %s for %s: stepping on without waiting for it until its next '
+                                  'command' % ('no cmd_vel for %g s of wall time' % pacer.timeout
+                                               if why == 'timeout' else 'nothing publishes cmd_vel any more',
+                                               t.name))
+                if self.stop.is_set():
+                    break
             self.step_count += 1
             ns = self.step_count * 16000000          # integer nanoseconds: no drift over hours
             self.sim_now = ns * 1e-9
             clock.clock = rospy.Time(ns // 1000000000, ns % 1000000000)
-            rospy.rostime._set_rostime(clock.clock)   # our own time, without the /clock loopback
+            set_time(clock.clock)                    # our own time, without the /clock loopback
             self.clock_pub.publish(clock)
             self.tick(self.sim_now)
             if period:
@@ -397,6 +418,10 @@ class Simulator:
                     self.stop.wait(delay)
                 elif delay < -0.5:                  # far behind (a stall): start pacing afresh
                     t0, k0 = time.monotonic(), self.step_count
+
+    @staticmethod
+    def _commanded_by_anyone(turtle):
+        return turtle.alive and turtle.cmd_sub.get_num_connections() > 0
 
     # -- life cycle ----------------------------------------------------------------------------
     def start(self):
@@ -408,6 +433,8 @@ class Simulator:
     def shutdown(self):
         """Stop the step thread (called from rospy's shutdown hook)."""
         self.stop.set()
+        if self.pacer is not None:
+            self.pacer.wake()
         if self.thread.is_alive() and self.thread is not threading.current_thread():
             self.thread.join(3.0)
 
@@ -459,6 +486,13 @@ def main():
           at least 1 m from the walls, instead of (or after those of ~spawn) turtle1.
       ~snapshot_path (str, $ROS_HOME/turtlesim.png): where ~snapshot writes the PNG.
       ~snapshot_on_exit (bool, false): write the snapshot at shutdown too.
+      ~pace (float s, 0 = off): with /use_sim_time true, never step more than this (rounded up
+          to whole 16 ms steps) past the latest cmd_vel of any turtle that is being driven; set
+          it to the drivers' control period (formation.launch: 0.05, the controllers' 20 Hz).
+      ~pace_timeout (float, wall s, 1.0): stop waiting for a turtle whose commands have not come
+          for this long (a paused or dead driver) until its next command.
+      ~rospy_internals (bool, true): use the rospy 1.15 internals of
+          headless_turtlesim.rospy_internals for speed; false (or another rospy) uses public API.
     """
     rospy.init_node('turtlesim')
     for c, v in zip('rgb', DEFAULT_BACKGROUND):
@@ -470,6 +504,15 @@ def main():
         if isinstance(factor, bool) or not valid(factor) or float(factor) < 0:
             raise ConfigError('~real_time_factor must be a finite number >= 0, got %r' % (factor,))
         initial = read_initial()
+        pace = rospy.get_param('~pace', 0.0)
+        if isinstance(pace, bool) or not valid(pace) or float(pace) < 0:
+            raise ConfigError('~pace must be a finite number of seconds >= 0 (0: off), got %r' % (pace,))
+        pace_timeout = rospy.get_param('~pace_timeout', 1.0)
+        if isinstance(pace_timeout, bool) or not valid(pace_timeout) or float(pace_timeout) <= 0:
+            raise ConfigError('~pace_timeout must be a finite number of seconds > 0, got %r' % (pace_timeout,))
+        use_internals = rospy.get_param('~rospy_internals', True)
+        if not isinstance(use_internals, bool):
+            raise ConfigError('~rospy_internals must be true or false, got %r' % (use_internals,))
     except ConfigError as e:
         rospy.logfatal(str(e))
         raise SystemExit(1)
@@ -477,19 +520,23 @@ def main():
         '~snapshot_path', os.path.join(rospkg.get_ros_home(), 'turtlesim.png'))))
     on_exit = bool(rospy.get_param('~snapshot_on_exit', False))
 
-    if sim_time and rospy.impl.simtime._clock_sub is not None:
+    internals = Internals(use_internals)
+    if sim_time:
         # rospy subscribed this node to /clock; it is the one publishing it, so the simulator
         # sets rospy's time directly each step: one connection and deserialisation less per step.
-        rospy.impl.simtime._clock_sub.unregister()
-        rospy.impl.simtime._clock_sub = None
-    sim = Simulator(sim_time, float(factor), path, initial)
-    rospy.loginfo('Starting turtlesim with node name %s' % rospy.get_name())
+        internals.own_clock()
+    sim = Simulator(sim_time, float(factor), path, initial, float(pace), float(pace_timeout), internals)
+    rospy.loginfo('Starting turtlesim with node name %s (%s)' % (rospy.get_name(), internals.describe()))
     if sim_time:
-        rospy.loginfo('Simulated time: publishing /clock, %s' % (
-            'as fast as possible' if factor == 0 else '%gx real time' % factor))
-    elif rospy.has_param('~real_time_factor'):
-        rospy.logwarn('~real_time_factor is ignored: /use_sim_time is not true, so turtlesim runs '
-                      'on wall time at 1x')
+        rospy.loginfo('Simulated time: publishing /clock, %s%s' % (
+            'as fast as possible' if factor == 0 else '%gx real time' % factor,
+            ', paced to within %d steps of every driven turtle\'s last cmd_vel' % sim.pacer.lead
+            if sim.pacer else ''))
+    else:
+        for name in ('~real_time_factor', '~pace'):
+            if rospy.has_param(name):
+                rospy.logwarn('%s is ignored: /use_sim_time is not true, so turtlesim runs on wall '
+                              'time at 1x' % name)
     rospy.Service('spawn', Spawn, sim.on_spawn)
     rospy.Service('kill', Kill, sim.on_kill)
     rospy.Service('clear', Empty, sim.on_clear)

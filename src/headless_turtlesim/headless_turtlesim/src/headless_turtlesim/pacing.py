@@ -1,0 +1,122 @@
+"""Keeping simulated time within one control period of the controllers (ROS-free).
+
+Under sim time at ``~real_time_factor`` 0 the simulator steps as fast as it can, and on a busy
+machine it runs ahead of the nodes that drive it: their commands then act late in simulated
+time, and the same launch gives other trajectories at other speeds. With pacing on, a turtle
+that receives commands is *driven*: the simulator does not take a step past ``lead`` steps
+beyond the step at which that turtle's latest command arrived. A controller on a ROS-time
+``Rate`` of period ``pace`` wakes at most ``pace`` after its previous command (its next tick is
+its previous one plus the period, and that tick came at or before the command's arrival), so
+``lead = ceil(pace / dt)`` steps always reach that wake-up and never stall a controller that
+keeps its rate; the commands then act at most ``lead`` steps late whatever the speed.
+
+A driven turtle stops being waited for (until its next command) when nothing publishes to its
+command topic any more (``connected`` says so: a controller that died or was killed), or when
+the simulator has waited ``timeout`` wall seconds for it (a paused or frozen controller, a
+person who drove it once): a dead node cannot stall the simulation.
+"""
+import math
+import threading
+import time
+
+
+def lead_steps(pace, dt):
+    """Steps a command keeps the simulator going: the smallest whole number of steps >= pace."""
+    return max(1, int(math.ceil(pace / dt - 1e-9)))
+
+
+class Pacer:
+    """Which steps the simulator may take: one ``limit`` step per driven turtle.
+
+    ``commanded(key, step)`` is called from the command callbacks (any thread); ``floor`` (the
+    smallest limit, read without a lock) lets the step thread take the fast path, and ``wait``
+    blocks it until every driven turtle allows the next step.
+    """
+
+    def __init__(self, pace, dt, timeout, clock=time.monotonic):
+        self.lead = lead_steps(pace, dt)
+        self.timeout = float(timeout)
+        self.clock = clock
+        self.cond = threading.Condition()        # re-entrant: ``work`` may call forget()
+        self.limits = {}                         # key -> last step it allows
+        self.blocked = {}                        # key -> (limit it blocked at, wall time it started)
+        self.floor = math.inf                    # <= every limit: below it no wait is needed
+
+    def commanded(self, key, step):
+        """A command for ``key`` arrived while the simulator was at ``step``."""
+        limit = step + self.lead
+        with self.cond:
+            self.limits[key] = limit
+            if limit < self.floor:
+                self.floor = limit
+            self.cond.notify()
+
+    def forget(self, key):
+        """``key`` is gone (a killed turtle)."""
+        with self.cond:
+            self.limits.pop(key, None)
+            self.blocked.pop(key, None)
+            self.cond.notify()
+
+    def wake(self):
+        """Have a waiting ``wait`` look again (new work, or a stop)."""
+        with self.cond:
+            self.cond.notify()
+
+    def driven(self):
+        """The keys waited for now."""
+        with self.cond:
+            return list(self.limits)
+
+    def may_step(self, step):
+        """True if every driven turtle surely allows the step after ``step`` (the lock-free
+        fast test; False means: ask ``blockers`` or ``wait``)."""
+        return step < self.floor
+
+    def blockers(self, step):
+        """The driven turtles that do not allow the step after ``step`` (refreshes ``floor``)."""
+        with self.cond:
+            out = [k for k, lim in self.limits.items() if lim <= step]
+            if not out:
+                self.floor = min(self.limits.values(), default=math.inf)
+            return out
+
+    def wait(self, step, connected, stop, work=None, poll=0.1):
+        """Block until every driven turtle allows the step after ``step``, ``stop`` (an Event)
+        is set, or the turtles that block it are released (disconnected, or ``timeout``).
+
+        ``connected(key)`` says whether anything still publishes ``key``'s commands; ``work()``
+        (the simulator's pending service requests) runs whenever the wait wakes. Returns the
+        list of (key, why) released, why being 'disconnected' or 'timeout'."""
+        released = []
+        with self.cond:
+            while not stop.is_set():
+                if work is not None:
+                    work()
+                now = self.clock()
+                blockers = self.blockers(step)
+                if not blockers:
+                    for k in list(self.blocked):
+                        if k not in self.limits or self.limits[k] != self.blocked[k][0]:
+                            del self.blocked[k]
+                    return released
+                wait_for = poll
+                for k in blockers:
+                    lim = self.limits[k]
+                    since = self.blocked.get(k)
+                    if since is None or since[0] != lim:
+                        since = self.blocked[k] = (lim, now)
+                    why = None
+                    if not connected(k):
+                        why = 'disconnected'
+                    elif now - since[1] >= self.timeout:
+                        why = 'timeout'
+                    if why:
+                        del self.limits[k]
+                        del self.blocked[k]
+                        released.append((k, why))
+                    else:
+                        wait_for = min(wait_for, since[1] + self.timeout - now)
+                if any(k in self.limits for k in blockers):
+                    self.cond.wait(max(wait_for, 0.0))
+        return released

@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""rostest of ~pace (pacing.test): at real_time_factor 0 with ~pace 0.05 the simulator never
+takes more than 4 steps (0.064 s) on one command of a 20 Hz driver; it waits ~pace_timeout
+(3 s wall here) for a driver that goes silent, and not at all for one that disconnects."""
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from rosgraph_msgs.msg import Clock
+from turtlesim.msg import Pose
+
+LEAD = 4          # ceil(0.05 / 0.016)
+TIMEOUT = 3.0     # ~pace_timeout of pacing.test
+
+
+def wait_connected(pub, n=1, timeout=20.0):
+    deadline = time.monotonic() + timeout
+    while pub.get_num_connections() < n and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return pub.get_num_connections() >= n
+
+
+def frozen_for(limit):
+    """Wall seconds until ROS time moves again (at most ``limit``)."""
+    t0w, t0 = time.monotonic(), rospy.get_time()
+    while rospy.get_time() == t0 and time.monotonic() - t0w < limit:
+        time.sleep(0.005)
+    return time.monotonic() - t0w
+
+
+class Pacing(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.wait_for_message('/clock', Clock, timeout=30)
+
+    def test_1_runs_free_without_a_driver(self):
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        time.sleep(1.0)
+        rtf = (rospy.get_time() - t0) / (time.monotonic() - t0w)
+        self.assertGreater(rtf, 5.0, 'nothing drives the turtle: the simulator must not wait')
+
+    def test_2_a_rate_driver_is_kept_pace_with(self):
+        counts = {}
+        lock = threading.Lock()
+
+        def on_pose(m):
+            with lock:
+                k = round(m.angular_velocity * 1000)
+                counts[k] = counts.get(k, 0) + 1
+        sub = rospy.Subscriber('/turtle1/pose', Pose, on_pose)
+        pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
+        self.assertTrue(wait_connected(pub))
+        time.sleep(0.5)
+        rate = rospy.Rate(20.0)            # ROS time, as a controller
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        for k in range(1, 121):
+            tw = Twist()
+            tw.angular.z = k * 0.001       # the step that applies command k shows k in the pose
+            pub.publish(tw)
+            rate.sleep()
+        rtf = (rospy.get_time() - t0) / (time.monotonic() - t0w)
+        pub.unregister()
+        time.sleep(0.5)
+        sub.unregister()
+        with lock:
+            seen = {k: c for k, c in counts.items() if 1 <= k < 120}
+        # a few come two in one step (the driver's Rate catching up) and the second replaces the first
+        self.assertGreater(len(seen), 80, 'too few commands reached the simulator: %s' % sorted(seen))
+        worst = max(seen.values())
+        # each command is applied for the steps until the next one arrives: with pacing at most
+        # LEAD (4) steps; without it, as many steps as the simulator makes in the driver's 50 ms
+        self.assertLessEqual(worst, LEAD, 'a command lasted %d steps: %s' % (worst, seen))
+        rospy.loginfo('paced 20 Hz driver: %.1fx real time, steps per command %s' % (
+            rtf, sorted(set(seen.values()))))
+
+    def test_3_a_silent_driver_is_waited_for_pace_timeout(self):
+        pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
+        self.assertTrue(wait_connected(pub))
+        pub.publish(Twist())
+        time.sleep(0.3)                    # the command is in, the simulator stops 4 steps on
+        waited = frozen_for(20.0) + 0.3
+        self.assertGreater(waited, 0.8 * TIMEOUT, 'the simulator did not wait for the driver')
+        self.assertLess(waited, TIMEOUT + 3.0, 'it did not give up on a silent driver')
+        pub.unregister()
+
+    def test_4_a_driver_that_leaves_is_not_waited_for(self):
+        pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
+        self.assertTrue(wait_connected(pub))
+        pub.publish(Twist())
+        time.sleep(0.3)
+        self.assertGreaterEqual(frozen_for(0.5), 0.5, 'the simulator should be waiting for the driver')
+        pub.unregister()
+        waited = frozen_for(10.0)
+        self.assertLess(waited, 0.5 * TIMEOUT, 'a disconnected driver was waited for %.2f s' % waited)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_pacing')
+    rostest.rosrun('headless_turtlesim', 'pacing', Pacing)

@@ -1,0 +1,147 @@
+"""headless_turtlesim.pacing: which steps a paced simulator may take, and when it stops waiting."""
+import threading
+import time
+
+import pytest
+
+from headless_turtlesim.kinematics import DT
+from headless_turtlesim.pacing import Pacer, lead_steps
+
+
+class FakeClock:
+    def __init__(self):
+        self.t = 0.0
+
+    def __call__(self):
+        return self.t
+
+
+def test_lead_is_the_control_period_in_whole_steps():
+    assert lead_steps(0.05, DT) == 4        # 20 Hz controllers: 3.125 steps, rounded up
+    assert lead_steps(0.1, DT) == 7         # 10 Hz
+    assert lead_steps(0.048, DT) == 3       # exactly 3 steps (no float rounding up to 4)
+    assert lead_steps(0.001, DT) == 1
+
+
+def test_no_command_no_wait():
+    p = Pacer(0.05, DT, 1.0)
+    assert p.may_step(0) and p.may_step(10 ** 9)
+    assert p.wait(5, lambda k: True, threading.Event()) == []
+
+
+def test_a_command_allows_lead_steps_then_blocks():
+    p = Pacer(0.05, DT, 1.0)
+    p.commanded('a', 10)
+    assert [p.blockers(s) for s in (10, 13, 14)] == [[], [], ['a']]
+    p.commanded('a', 14)
+    assert p.blockers(17) == [] and p.blockers(18) == ['a']
+
+
+def test_the_slowest_driven_turtle_sets_the_limit_even_when_it_comes_late():
+    p = Pacer(0.05, DT, 1.0)
+    p.commanded('a', 100)
+    assert p.wait(100, lambda k: True, threading.Event()) == []   # caches the floor
+    p.commanded('b', 90)               # a turtle whose first command came while we were at 90
+    assert p.may_step(93) and not p.may_step(94)
+    assert p.blockers(94) == ['b']
+
+
+def test_wait_returns_when_the_command_arrives():
+    p = Pacer(0.05, DT, 5.0)
+    p.commanded('a', 0)
+    stop = threading.Event()
+    out = {}
+
+    def waiter():
+        t0 = time.monotonic()
+        out['released'] = p.wait(4, lambda k: True, stop)
+        out['waited'] = time.monotonic() - t0
+    th = threading.Thread(target=waiter)
+    th.start()
+    time.sleep(0.3)
+    assert th.is_alive(), 'it did not wait for the command'
+    p.commanded('a', 4)
+    th.join(2.0)
+    assert not th.is_alive()
+    assert out['released'] == []
+    assert 0.25 < out['waited'] < 2.0
+
+
+def test_disconnected_release_then_other_blocker_keeps_waiting():
+    p = Pacer(0.05, DT, 100.0)
+    p.commanded('a', 0)
+    p.commanded('b', 0)
+    stop = threading.Event()
+    out = {}
+    th = threading.Thread(target=lambda: out.setdefault('r', p.wait(4, lambda k: k != 'a', stop, poll=0.05)))
+    th.start()
+    time.sleep(0.3)
+    assert th.is_alive(), 'b (still connected, no timeout) should keep it waiting'
+    assert p.driven() == ['b']
+    p.commanded('b', 4)
+    th.join(2.0)
+    assert out['r'] == [('a', 'disconnected')]
+
+
+def test_a_silent_driver_is_released_after_the_wall_timeout():
+    clock = FakeClock()
+    p = Pacer(0.05, DT, 1.0, clock=clock)
+    p.commanded('a', 0)
+    stop = threading.Event()
+    out = {}
+    th = threading.Thread(target=lambda: out.setdefault('r', p.wait(4, lambda k: True, stop, poll=0.02)))
+    th.start()
+    time.sleep(0.2)
+    assert th.is_alive()
+    clock.t = 0.9
+    time.sleep(0.1)
+    assert th.is_alive(), 'released before the timeout'
+    clock.t = 1.01
+    th.join(2.0)
+    assert not th.is_alive()
+    assert out['r'] == [('a', 'timeout')]
+    assert p.blockers(10 ** 6) == []
+    p.commanded('a', 50)                      # its next command makes it driven again
+    assert p.blockers(54) == ['a']
+
+
+def test_stop_ends_the_wait_and_work_runs():
+    p = Pacer(0.05, DT, 100.0)
+    p.commanded('a', 0)
+    stop = threading.Event()
+    calls = []
+    th = threading.Thread(target=lambda: p.wait(4, lambda k: True, stop, work=lambda: calls.append(1)))
+    th.start()
+    time.sleep(0.2)
+    p.wake()
+    time.sleep(0.1)
+    stop.set()
+    p.wake()
+    th.join(2.0)
+    assert not th.is_alive()
+    assert len(calls) >= 2, 'work did not run when woken'
+
+
+def test_forget_removes_a_killed_turtle():
+    p = Pacer(0.05, DT, 100.0)
+    p.commanded('a', 0)
+    p.forget('a')
+    assert p.wait(4, lambda k: True, threading.Event()) == []
+    assert p.blockers(10 ** 6) == [] and p.may_step(10 ** 6)
+
+
+@pytest.mark.parametrize('period', [0.05, 0.1, 0.033])
+def test_a_controller_on_a_ros_rate_never_stalls(period):
+    """Model of a rospy.Rate driver against the paced step loop: the driver wakes at the first
+    step >= its next tick and its command arrives then; the simulator never has to wait for
+    a command that would only come after a step it is not allowed to take."""
+    p = Pacer(period, DT, 100.0)
+    last_tick = 0.0
+    p.commanded('c', 0)
+    for step in range(1, 2000):
+        if p.blockers(step - 1):
+            pytest.fail('stalled at step %d waiting for a driver that wakes only later' % step)
+        now = step * DT
+        if now >= last_tick + period - 1e-12:      # rospy.Rate: previous tick + period
+            last_tick += period
+            p.commanded('c', step)
