@@ -54,6 +54,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR
   add_rostest(test/sparse_node.test)
+  add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test
   # seed:=24) are not in make test yet: the simulator does not wait for the filter, so on a
   # loaded machine a starved filter leaves turtlesim a stale command for up to its 1 s timeout

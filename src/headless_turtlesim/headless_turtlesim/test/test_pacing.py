@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest of ~pace (pacing.test): at real_time_factor 0 with ~pace 0.05 the simulator never
-takes more than 4 steps (0.064 s) on one command of a 20 Hz driver; it waits ~pace_timeout
-(3 s wall here) for a driver that goes silent, and not at all for one that disconnects."""
+takes more than 4 steps (0.064 s) on one command of a 20 Hz driver; past a driver that goes
+silent it creeps (a step per 20 ms wall) until ~pace_timeout (3 s wall here), then runs free;
+it does not wait at all for one that disconnects."""
 import threading
 import time
 import unittest
@@ -21,14 +22,6 @@ def wait_connected(pub, n=1, timeout=20.0):
     while pub.get_num_connections() < n and time.monotonic() < deadline:
         time.sleep(0.01)
     return pub.get_num_connections() >= n
-
-
-def frozen_for(limit):
-    """Wall seconds until ROS time moves again (at most ``limit``)."""
-    t0w, t0 = time.monotonic(), rospy.get_time()
-    while rospy.get_time() == t0 and time.monotonic() - t0w < limit:
-        time.sleep(0.005)
-    return time.monotonic() - t0w
 
 
 class Pacing(unittest.TestCase):
@@ -69,21 +62,30 @@ class Pacing(unittest.TestCase):
             seen = {k: c for k, c in counts.items() if 1 <= k < 120}
         # a few come two in one step (the driver's Rate catching up) and the second replaces the first
         self.assertGreater(len(seen), 80, 'too few commands reached the simulator: %s' % sorted(seen))
-        worst = max(seen.values())
         # each command is applied for the steps until the next one arrives: with pacing at most
-        # LEAD (4) steps; without it, as many steps as the simulator makes in the driver's 50 ms
-        self.assertLessEqual(worst, LEAD, 'a command lasted %d steps: %s' % (worst, seen))
+        # LEAD (4) steps, unless the driver was more than 20 ms (wall) late, when the simulator
+        # creeps on a step at a time (a loaded machine); without pacing, as many steps as the
+        # simulator makes in the driver's 50 ms: tens
+        longer = sorted(c for c in seen.values() if c > LEAD)
+        self.assertLessEqual(len(longer), 0.1 * len(seen), 'commands lasted %s steps: %s' % (longer, seen))
         rospy.loginfo('paced 20 Hz driver: %.1fx real time, steps per command %s' % (
             rtf, sorted(set(seen.values()))))
 
-    def test_3_a_silent_driver_is_waited_for_pace_timeout(self):
+    def test_3_a_silent_driver_is_crept_past_then_released(self):
         pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
         self.assertTrue(wait_connected(pub))
         pub.publish(Twist())
         time.sleep(0.3)                    # the command is in, the simulator stops 4 steps on
-        waited = frozen_for(20.0) + 0.3
-        self.assertGreater(waited, 0.8 * TIMEOUT, 'the simulator did not wait for the driver')
-        self.assertLess(waited, TIMEOUT + 3.0, 'it did not give up on a silent driver')
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        time.sleep(1.0)                    # well within ~pace_timeout (3 s)
+        crept = (rospy.get_time() - t0) / (time.monotonic() - t0w)
+        # one step per 20 ms of waiting: 0.8x real time at most (it ran at > 5x when free)
+        self.assertLess(crept, 1.0, 'it did not wait for the driver (%.1fx real time)' % crept)
+        time.sleep(TIMEOUT + 0.5)          # released: free again
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        time.sleep(1.0)
+        free = (rospy.get_time() - t0) / (time.monotonic() - t0w)
+        self.assertGreater(free, 5.0, 'it still waits for a driver silent for %.0f s' % (TIMEOUT + 1.5))
         pub.unregister()
 
     def test_4_a_driver_that_leaves_is_not_waited_for(self):
@@ -91,10 +93,16 @@ class Pacing(unittest.TestCase):
         self.assertTrue(wait_connected(pub))
         pub.publish(Twist())
         time.sleep(0.3)
-        self.assertGreaterEqual(frozen_for(0.5), 0.5, 'the simulator should be waiting for the driver')
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        time.sleep(0.5)
+        self.assertLess((rospy.get_time() - t0) / (time.monotonic() - t0w), 1.0,
+                        'the simulator should be waiting for the driver')
         pub.unregister()
-        waited = frozen_for(10.0)
-        self.assertLess(waited, 0.5 * TIMEOUT, 'a disconnected driver was waited for %.2f s' % waited)
+        time.sleep(0.5)                    # far less than ~pace_timeout
+        t0w, t0 = time.monotonic(), rospy.get_time()
+        time.sleep(1.0)
+        free = (rospy.get_time() - t0) / (time.monotonic() - t0w)
+        self.assertGreater(free, 5.0, 'a disconnected driver is still waited for (%.1fx)' % free)
 
 
 if __name__ == '__main__':

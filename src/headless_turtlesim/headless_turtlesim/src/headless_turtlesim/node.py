@@ -398,7 +398,8 @@ class Simulator:
         pacer, set_time = self.pacer, self.internals.set_time
         while not self.stop.is_set():
             if pacer is not None and not pacer.may_step(self.step_count):
-                for t, why in pacer.wait(self.step_count, self._commanded_by_anyone, self.stop, self._drain):
+                for t, why in pacer.wait(self.step_count, self._commanded_by_anyone, self.stop, self._drain,
+                                         lambda: self.clock_pub.publish(clock)):
                     rospy.loginfo('pacing: %s for %s: stepping on without waiting for it until its next '
                                   'command' % ('no cmd_vel for %g s of wall time' % pacer.timeout
                                                if why == 'timeout' else 'nothing publishes cmd_vel any more',

@@ -10,6 +10,14 @@ its previous one plus the period, and that tick came at or before the command's 
 ``lead = ceil(pace / dt)`` steps always reach that wake-up and never stall a controller that
 keeps its rate; the commands then act at most ``lead`` steps late whatever the speed.
 
+A controller can also wake later than that: rospy's ``Rate.sleep`` reads the time twice (once
+for what is left of the period, once more as the start of the sleep), so when the simulator
+steps between the two reads the next tick slips by those steps, possibly past the limit. The
+simulator then waits for a command that comes only after a step it will not take. So a wait
+that lasts ``creep`` wall seconds (0.02) lets one step through and waits again: a driver that
+overslept is reached a step at a time, and a late one (a loaded machine) is run ahead of by at
+most one step per ``creep``, about real time.
+
 A driven turtle stops being waited for (until its next command) when nothing publishes to its
 command topic any more (``connected`` says so: a controller that died or was killed), or when
 the simulator has waited ``timeout`` wall seconds for it (a paused or frozen controller, a
@@ -33,9 +41,11 @@ class Pacer:
     blocks it until every driven turtle allows the next step.
     """
 
-    def __init__(self, pace, dt, timeout, clock=time.monotonic):
+    def __init__(self, pace, dt, timeout, creep=0.02, clock=time.monotonic):
         self.lead = lead_steps(pace, dt)
         self.timeout = float(timeout)
+        self.creep = creep                       # wall s before one step is let through (None: never)
+        self.crept = 0                           # steps let through so, for diagnostics
         self.clock = clock
         self.cond = threading.Condition()        # re-entrant: ``work`` may call forget()
         self.limits = {}                         # key -> last step it allows
@@ -81,19 +91,28 @@ class Pacer:
                 self.floor = min(self.limits.values(), default=math.inf)
             return out
 
-    def wait(self, step, connected, stop, work=None, poll=0.1):
+    def wait(self, step, connected, stop, work=None, nudge=None, poll=0.02):
         """Block until every driven turtle allows the step after ``step``, ``stop`` (an Event)
-        is set, or the turtles that block it are released (disconnected, or ``timeout``).
+        is set, the turtles that block it are released (disconnected, or ``timeout``), or it has
+        waited ``creep`` (one step is then let through).
 
         ``connected(key)`` says whether anything still publishes ``key``'s commands; ``work()``
-        (the simulator's pending service requests) runs whenever the wait wakes. Returns the
-        list of (key, why) released, why being 'disconnected' or 'timeout'."""
+        (the simulator's pending service requests) runs whenever the wait wakes; ``nudge()``
+        runs every ``poll`` wall seconds of waiting (the simulator publishes /clock again: rospy's
+        sleep checks the time outside the lock it waits on, so a /clock that comes just between
+        the check and the wait is missed, and that sleeper then waits 0.5 s wall for the next
+        one; a simulator that waits for that very sleeper would send none). Returns the list of
+        (key, why) released, why being 'disconnected' or 'timeout'."""
         released = []
+        start = last_nudge = self.clock()
         with self.cond:
             while not stop.is_set():
                 if work is not None:
                     work()
                 now = self.clock()
+                if nudge is not None and now - last_nudge >= poll:
+                    last_nudge = now
+                    nudge()
                 blockers = self.blockers(step)
                 if not blockers:
                     for k in list(self.blocked):
@@ -118,5 +137,10 @@ class Pacer:
                     else:
                         wait_for = min(wait_for, since[1] + self.timeout - now)
                 if any(k in self.limits for k in blockers):
+                    if self.creep is not None:
+                        if now - start >= self.creep:
+                            self.crept += 1
+                            return released
+                        wait_for = min(wait_for, start + self.creep - now)
                     self.cond.wait(max(wait_for, 0.0))
         return released

@@ -47,7 +47,7 @@ def test_the_slowest_driven_turtle_sets_the_limit_even_when_it_comes_late():
 
 
 def test_wait_returns_when_the_command_arrives():
-    p = Pacer(0.05, DT, 5.0)
+    p = Pacer(0.05, DT, 5.0, creep=None)
     p.commanded('a', 0)
     stop = threading.Event()
     out = {}
@@ -68,7 +68,7 @@ def test_wait_returns_when_the_command_arrives():
 
 
 def test_disconnected_release_then_other_blocker_keeps_waiting():
-    p = Pacer(0.05, DT, 100.0)
+    p = Pacer(0.05, DT, 100.0, creep=None)
     p.commanded('a', 0)
     p.commanded('b', 0)
     stop = threading.Event()
@@ -85,7 +85,7 @@ def test_disconnected_release_then_other_blocker_keeps_waiting():
 
 def test_a_silent_driver_is_released_after_the_wall_timeout():
     clock = FakeClock()
-    p = Pacer(0.05, DT, 1.0, clock=clock)
+    p = Pacer(0.05, DT, 1.0, creep=None, clock=clock)
     p.commanded('a', 0)
     stop = threading.Event()
     out = {}
@@ -106,7 +106,7 @@ def test_a_silent_driver_is_released_after_the_wall_timeout():
 
 
 def test_stop_ends_the_wait_and_work_runs():
-    p = Pacer(0.05, DT, 100.0)
+    p = Pacer(0.05, DT, 100.0, creep=None)
     p.commanded('a', 0)
     stop = threading.Event()
     calls = []
@@ -123,7 +123,7 @@ def test_stop_ends_the_wait_and_work_runs():
 
 
 def test_forget_removes_a_killed_turtle():
-    p = Pacer(0.05, DT, 100.0)
+    p = Pacer(0.05, DT, 100.0, creep=None)
     p.commanded('a', 0)
     p.forget('a')
     assert p.wait(4, lambda k: True, threading.Event()) == []
@@ -145,3 +145,24 @@ def test_a_controller_on_a_ros_rate_never_stalls(period):
         if now >= last_tick + period - 1e-12:      # rospy.Rate: previous tick + period
             last_tick += period
             p.commanded('c', step)
+
+
+def test_a_long_wait_lets_one_step_through_at_a_time():
+    """A driver whose Rate overslept the limit is reached by creeping: each wait of `creep`
+    wall seconds lets one step through; the limit stays, so the next step waits again, and the
+    total wait still counts toward the release timeout."""
+    clock = FakeClock()
+    p = Pacer(0.05, DT, 1.0, creep=0.02, clock=clock)
+    p.commanded('a', 0)
+    stop = threading.Event()
+    out = {}
+    th = threading.Thread(target=lambda: out.setdefault('r', p.wait(4, lambda k: True, stop, poll=0.005)))
+    th.start()
+    time.sleep(0.1)
+    assert th.is_alive(), 'it let a step through before creep had passed'
+    clock.t = 0.021
+    th.join(2.0)
+    assert not th.is_alive() and out['r'] == [] and p.crept == 1
+    assert p.blockers(5) == ['a']                 # still driven: the next step waits again
+    clock.t = 1.5                                 # more than the timeout since it first blocked
+    assert p.wait(5, lambda k: True, stop) == [('a', 'timeout')]
