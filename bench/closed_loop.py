@@ -217,6 +217,8 @@ def main():
             if args.max_wall is not None and time.monotonic() - t0 > args.max_wall:
                 break
             limit = 120.0 + 3.0 * n
+            if args.max_wall is not None:     # the run in flight may overrun the budget by a minute
+                limit = min(limit, max(60.0, args.max_wall - (time.monotonic() - t0) + 60.0))
             out = subprocess.run([sys.executable, __file__, '--one', str(n), str(args.seed + k), str(limit)] + extra,
                                  capture_output=True, text=True)
             try:

@@ -37,12 +37,14 @@ def plan(seeds):
     return [
         ('algorithm_step', 'algorithm_step.py', []),
         ('convergence', 'convergence.py', ['--starts', '100']),
-        ('sim_rtf', 'sim_rtf.py', ['--seconds', '5']),
-        ('sim_rtf_subscribed', 'sim_rtf.py', ['--seconds', '5', '--subscribed']),
-        ('ttf_5x', 'time_to_formation.py', ['--seeds', s, '--rtf', '5']),
-        ('ttf_5x_lossy', 'time_to_formation.py', ['--seeds', s, '--rtf', '5', 'lossy:=true']),
-        ('ttf_20x', 'time_to_formation.py', ['--seeds', s, '--rtf', '20']),
+        ('sim_rtf', 'sim_rtf.py', ['--seconds', '4']),
+        ('sim_rtf_subscribed', 'sim_rtf.py', ['--seconds', '4', '--subscribed']),
+        ('ttf_1x', 'time_to_formation.py', ['--seeds', s, '--rtf', '1']),
+        ('ttf_0x', 'time_to_formation.py', ['--seeds', s, '--rtf', '0']),
+        ('closed_loop', 'closed_loop.py', ['--counts', '4,10,20,50,100']),
     ]
+# By hand (not in make bench, for its 15 minutes): time_to_formation.py --rtf 5 lossy:=true,
+# --rtf 20, --seeds 20; closed_loop.py --one-process (once square.launch has one_process).
 
 
 def run(key, script, args, log):
@@ -99,7 +101,8 @@ def simulator_table(results):
 
 
 def ttf_table(results):
-    cols = [('ttf_5x', 'at 5× real time'), ('ttf_5x_lossy', 'at 5×, `lossy:=true`'), ('ttf_20x', 'at 20× real time')]
+    cols = [('ttf_1x', 'at 1× real time'), ('ttf_0x', 'at `real_time_factor:=0` (as fast as it can, paced)'),
+            ('ttf_5x', 'at 5× real time'), ('ttf_5x_lossy', 'at 5×, `lossy:=true`'), ('ttf_20x', 'at 20× real time')]
     figs = [(title, _fig(results, key)) for key, title in cols]
     figs = [(t, f) for t, f in figs if f]
     if not figs:
@@ -141,6 +144,10 @@ def markdown(meta, results):
            '## Simulator speed (`bench/sim_rtf.py`, `~real_time_factor` 0, times real time)', '',
            simulator_table(results), '',
            '## Time to formation (`bench/time_to_formation.py`, square.launch)', '', ttf_table(results), '',
+           '## The closed loop by team size (`bench/closed_loop.py`, square.launch, `real_time_factor:=0`)', '',
+           'Complete graph, a circle of radius 3 m, seed 0, one run per size; CPU and memory of every process '
+           'of the launch; latency from a simulator pose to the cmd_vel it causes, on two sampled turtles.', '',
+           (_fig(results, 'closed_loop') or {}).get('markdown') or _missing(results, ['closed_loop'], 'closed loop'), '',
            '## Iterations of (1) to a shape error below 1e-6 (`bench/convergence.py`, 100 random starts)', '',
            (_fig(results, 'convergence') or {}).get('markdown') or _missing(results, ['convergence'], 'convergence'), '',
            '## Runs', '', '| benchmark | arguments | wall time (s) | exit |', '|---|---|---:|---:|']
@@ -174,11 +181,14 @@ def main():
     results = {}
     with open(os.path.join(args.out, 'results.log'), 'w') as log:
         for k, (key, script, sargs) in enumerate(steps):
-            if script == 'time_to_formation.py':
+            if script in ('time_to_formation.py', 'closed_loop.py'):
                 # The closed-loop runs take what is left of the budget, shared out evenly, less a
                 # minute for the seed in flight when a share runs out (about 45 s on a loaded machine).
-                left = sum(1 for s in steps[k:] if s[1] == script)
+                # (closed_loop.py, last, takes what is left; a time-to-formation series at most 200 s)
+                left = sum(1 for s in steps[k:] if s[1] in ('time_to_formation.py', 'closed_loop.py'))
                 share = (args.budget * 60 - (time.monotonic() - t0) - 60 * left) / left
+                if script == 'time_to_formation.py':
+                    share = min(share, 200.0)
                 sargs = sargs + ['--max-wall', '%.0f' % max(share, 0)]
             results[key] = run(key, script, sargs, log)
     meta['total_s'] = time.monotonic() - t0

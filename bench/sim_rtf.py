@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark: real-time factor headless_turtlesim reaches at ~real_time_factor 0, by turtle count.
 
-Run as `/usr/bin/python3 bench/sim_rtf.py [--seconds S] [--counts 4,20,100] [--profile DIR] [--json FILE]`
+Run as `/usr/bin/python3 bench/sim_rtf.py [--seconds S] [--counts 4,20,100] [--subscribed] [--public-api] [--profile DIR] [--json FILE]`
 after sourcing devel/setup.bash. It starts its own roscore on a free port, runs the simulator
 with /use_sim_time true and ~random_spawn {count: N}, idle and then driven (one client
 publishing cmd_vel to every turtle at 50 Hz of wall time; with --subscribed it also subscribes
@@ -37,6 +37,8 @@ def main():
     ap.add_argument('--seconds', type=float, default=5.0, help='wall seconds measured per run')
     ap.add_argument('--counts', default='4,20,100')
     ap.add_argument('--subscribed', action='store_true', help='the driver also subscribes to every pose')
+    ap.add_argument('--public-api', action='store_true',
+                    help='the simulator without its rospy internals (~rospy_internals false), to measure them')
     ap.add_argument('--profile', metavar='DIR', help='run the simulator under cProfile, .prof files here')
     ap.add_argument('--json', metavar='FILE', help='also write the figures there')
     args = ap.parse_args()
@@ -66,6 +68,7 @@ def main():
             row = [n]
             for driven in (False, True):
                 rospy.set_param('/turtlesim/real_time_factor', 0.0)
+                rospy.set_param('/turtlesim/rospy_internals', not args.public_api)
                 rospy.set_param('/turtlesim/random_spawn', {'count': n, 'seed': 1})
                 env = dict(os.environ)
                 if args.profile:
@@ -97,12 +100,14 @@ def main():
         lines = ['| turtles | idle (x real time) | driven (x real time) |', '|---:|---:|---:|']
         lines += ['| %d | %.1f | %.1f |' % (n, idle, drv) for n, idle, drv in rows]
         print('\n'.join(lines))
-        print('\n%s, %d CPUs, load average %.2f, %.0f s per run, real_time_factor 0%s.' % (
+        print('\n%s, %d CPUs, load average %.2f, %.0f s per run, real_time_factor 0%s%s.' % (
             socket.gethostname(), os.cpu_count(), load, args.seconds,
-            ', driver subscribed to every pose' if args.subscribed else ''))
+            ', driver subscribed to every pose' if args.subscribed else '',
+            ', public rospy API only' if args.public_api else ''))
         if args.json:
             with open(args.json, 'w') as f:
                 json.dump({'bench': 'sim_rtf', 'seconds': args.seconds, 'subscribed': args.subscribed,
+                       'public_api': args.public_api,
                            'load_average': load, 'markdown': '\n'.join(lines),
                            'rows': [{'turtles': n, 'idle_rtf': idle, 'driven_rtf': drv} for n, idle, drv in rows]},
                           f, indent=1)

@@ -52,7 +52,7 @@ def test_each_path_is_chosen_once(enabled, version, internal):
 def test_public_path_leaves_the_clock_alone(monkeypatch):
     import rospy.impl.simtime
     sentinel = object()
-    monkeypatch.setattr(rospy.impl.simtime, '_clock_sub', sentinel)
+    monkeypatch.setattr(rospy.impl.simtime, '_clock_sub', sentinel, raising=False)
     i = Internals(False, version='1.15.15')
     assert i.own_clock() is False
     assert rospy.impl.simtime._clock_sub is sentinel
@@ -68,7 +68,7 @@ def test_internal_path_takes_the_clock(monkeypatch):
 
         def unregister(self):
             Sub.unregistered = True
-    monkeypatch.setattr(rospy.impl.simtime, '_clock_sub', Sub())
+    monkeypatch.setattr(rospy.impl.simtime, '_clock_sub', Sub(), raising=False)
     got = []
     monkeypatch.setattr(rospy.rostime, '_set_rostime', got.append)
     i = Internals(True, version='1.15.15')
@@ -80,7 +80,7 @@ def test_internal_path_takes_the_clock(monkeypatch):
 
 def test_internal_path_without_a_clock_subscription(monkeypatch):
     import rospy.impl.simtime
-    monkeypatch.setattr(rospy.impl.simtime, '_clock_sub', None)     # no /use_sim_time
+    monkeypatch.setattr(rospy.impl.simtime, '_clock_sub', None, raising=False)     # no /use_sim_time
     i = Internals(True, version='1.15.15')
     assert i.own_clock() is False
     i.set_time(rospy_internals)            # not called: would raise in rospy (not a Time)
