@@ -9,8 +9,8 @@ with a_ij = 1/(n-1), h = 0.25, a circle of radius 3 m; for n = 4 that is a squar
 `square.launch config:=FILE real_time_factor:=0 seed:=SEED` (with `one_process:=true` when
 --one-process) on a private master, and measures, from a client node of its own:
   start-up    wall seconds from starting roslaunch to the formation node's first update (every
-              agent spawned and its pose in: ~started_at);
-  formation   simulated seconds from that update to the formation reached (~reached_in: the
+              agent spawned and its pose in: ~status started);
+  formation   simulated seconds from that update to the formation reached (~status reached_in: the
               shape error under 0.1 m, held 1 s), and the same against the lower bound of
               first_turn_then_move.control.min_time_to_goal from each spawn pose to its slot;
   rtf         simulated seconds per wall second between those two moments;
@@ -126,23 +126,25 @@ def one_run(n, seed, extra, wall_limit):
         for a in sampled:
             rospy.Subscriber('/%s/robot_pose' % a, PoseStamped, on_pose, a, queue_size=None)
             rospy.Subscriber('/%s/cmd_vel' % a, Twist, on_cmd, a, queue_size=None)
-        while not rospy.has_param(fs + '/started_at'):
-            if time.monotonic() > deadline or proc.poll() is not None:
-                return {'error': 'never started'}
-            time.sleep(0.05)
+        from formation_stabilization.status import StatusWatcher, started
+        watcher = StatusWatcher(fs + '/status')
+        if watcher.wait(started, wall_timeout=max(0.0, deadline - time.monotonic())) is None:
+            return {'error': 'never started'}
         t_start_wall, t_start_sim = time.monotonic(), rospy.get_time()
         startup = t_start_wall - t_launch
         lat.clear()
         stale_at_start = len(stale)
-        while not rospy.has_param(fs + '/reached_in'):
+        st = None
+        while st is None:
             if time.monotonic() > deadline or proc.poll() is not None:
                 return {'error': 'not reached', 'startup_s': startup}
             procs |= launch_processes(proc.pid)
-            time.sleep(0.05)
+            st = watcher.wait(lambda s: s.reached, wall_timeout=0.5)
         t_end_wall, t_end_sim = time.monotonic(), rospy.get_time()
         procs |= launch_processes(proc.pid)
         cpu, rss = proc_stats(procs)
-        reached_in = float(rospy.get_param(fs + '/reached_in'))
+        reached_in = float(st.reached_in)
+        watcher.close()
         final = [rospy.wait_for_message('/turtle%d/pose' % k, Pose, timeout=30)
                  for k in range(n)]
         bound = max(min_time_to_goal(x, y, th, p.x, p.y, DEFAULTS['max_linear'], DEFAULTS['max_angular'])

@@ -30,6 +30,10 @@ import scipy
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
+# Run by hand only (README: 200 runs of each scenario take about 12 minutes alone).
+BY_HAND = {'safety.py'}
+
+
 def plan(seeds):
     """(key, script, args): what `make bench` runs, in this order; about 9 minutes on 2 cores
     when the machine is otherwise idle (the time-to-formation runs are held to the budget)."""
@@ -165,7 +169,7 @@ def main():
                     help='minutes for the whole run: time-to-formation stops starting seeds to keep it')
     args = ap.parse_args()
     steps = plan(args.seeds)
-    planned = {s for _, s, _ in steps} | {os.path.basename(__file__)}
+    planned = {s for _, s, _ in steps} | {os.path.basename(__file__)} | BY_HAND
     missing = sorted(set(os.path.basename(p) for p in glob.glob(os.path.join(HERE, '*.py'))) - planned)
     if missing:
         sys.exit('bench/run_all.py: %s not in PLAN: add them' % ', '.join(missing))

@@ -18,6 +18,7 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph</test_depend>
   <test_depend>rosservice</test_depend>
   <test_depend>rostopic</test_depend>
   <test_depend>python3-pil</test_depend>
