@@ -58,6 +58,7 @@ if(CATKIN_ENABLE_TESTING)
   # and eight.yaml's digraph (arrows) without
   add_rostest(test/markers.test)
   add_rostest(test/markers.test ARGS config:=${PROJECT_SOURCE_DIR}/config/eight.yaml safety_distance:=0)
+  add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
   # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test
   # seed:=24) are not in make test yet: the simulator does not wait for the filter, so on a
   # loaded machine a starved filter leaves turtlesim a stale command for up to its 1 s timeout
