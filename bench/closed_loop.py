@@ -38,7 +38,7 @@ import numpy as np
 import yaml
 
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
-from formation_stabilization.launching import spawn_poses
+from formation_stabilization.placement import spawn_poses
 from formation_stabilization.roslaunch_process import (alive, free_port, launch_processes, stop_roslaunch,
                                                       wait_for_launch)
 

@@ -12,7 +12,7 @@ import rostest
 from turtlesim.msg import Pose
 
 from formation_stabilization import algorithm
-from formation_stabilization.launching import WORLD
+from headless_turtlesim.kinematics import WORLD
 from formation_stabilization.status import StatusWatcher, positions, started
 
 FS = '/formation_stabilization'
