@@ -59,10 +59,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/markers.test)
   add_rostest(test/markers.test ARGS config:=${PROJECT_SOURCE_DIR}/config/eight.yaml safety_distance:=0)
   add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
-  # The safety filter's rostests (test/safety.test case:=swap2|swap8, test/safety_series1.test
-  # seed:=24) are not in make test yet: the simulator does not wait for the filter, so on a
-  # loaded machine a starved filter leaves turtlesim a stale command for up to its 1 s timeout
-  # and two turtles closing at 1 m/s meet (swap2 came 0.01 m close once, beside a second
-  # suite). They pass on a quiet machine; run them by hand (README) until the simulator keeps
-  # pace with its commands (issue 12, part 4).
+  # the safety filter (on by default): a head-on pair and an eight-turtle swap keep 0.5 m
+  # between centres and reach the swapped formation; series 1 from a start that comes 0.17 m
+  # close without the filter passes with it. The simulator keeps pace with the filter's commands.
+  add_rostest(test/safety.test ARGS case:=swap2)
+  add_rostest(test/safety.test ARGS case:=swap8)
+  add_rostest(test/safety_series1.test ARGS seed:=24)
 endif()
