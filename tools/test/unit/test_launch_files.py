@@ -10,7 +10,8 @@ sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import sync_launch_args  # noqa: E402
 
 # INTERFACE.md, "Launch": the args users rely on, on every launch file
-PUBLIC = ('seed', 'config', 'real_time_factor', 'record', 'bag', 'sim', 'safety', 'safety_distance')
+PUBLIC = ('seed', 'config', 'real_time_factor', 'record', 'bag', 'sim', 'safety', 'safety_distance', 'one_process',
+          'distributed', 'rviz')
 
 
 def declared(path):
@@ -29,6 +30,15 @@ def test_every_launch_file_declares_the_public_args():
     for path in files:
         missing = [a for a in PUBLIC if a not in declared(path)]
         assert not missing, '%s lacks %s' % (path, missing)
+
+
+def test_contract_defaults():
+    """INTERFACE.md: safety on by default, one_process, distributed and rviz off."""
+    want = {'safety': 'true', 'safety_distance': '0.5', 'one_process': 'false', 'distributed': 'false',
+            'rviz': 'false', 'real_time_factor': '1.0', 'record': 'false', 'sim': 'headless'}
+    for path in sorted(sync_launch_args.WRAPPERS) + [sync_launch_args.FORMATION]:
+        got = declared(path)
+        assert {k: got[k] for k in want} == want, path
 
 
 def test_a_stale_wrapper_is_caught(tmp_path):
