@@ -34,6 +34,7 @@
     <param name="jitter" value="$(arg jitter)"/>
     <param name="stale_timeout" value="$(arg stale_timeout)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
+    <!-- turtlesim's world (headless_turtlesim.kinematics.WORLD; a launch file needs the literal) -->
     <rosparam>workspace: [0.0, 0.0, 11.088889, 11.088889]</rosparam>
   </node>
 </launch>

@@ -8,8 +8,8 @@ from first_turn_then_move.control import (DEFAULTS, DRIVE, STOP, TURN, FirstTurn
                                           angle_diff, clamp, heading_error, min_time_to_goal,
                                           validate_params)
 from first_turn_then_move.simulate import simulate, unicycle_step
+from headless_turtlesim.kinematics import WORLD   # m, turtlesim's world side
 
-WORLD = 11.088889  # m, turtlesim's world side
 coord = st.floats(min_value=0.0, max_value=WORLD)
 yaw = st.floats(min_value=-math.pi, max_value=math.pi)
 anything = st.floats(allow_nan=True, allow_infinity=True)

@@ -7,12 +7,13 @@ from hypothesis import given, settings, strategies as st
 
 from formation_stabilization import algorithm as alg
 from formation_stabilization import markers as mk
+from headless_turtlesim.kinematics import WORLD as W
 
 THIRD = 1.0 / 3.0
 A4 = np.full((4, 4), THIRD) - THIRD * np.eye(4)
 SQUARE = np.array([[0, 0], [0, 3], [3, 3], [3, 0]], float)
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
-WORLD = (0.0, 0.0, 11.088889, 11.088889)
+WORLD = (0.0, 0.0, W, W)
 
 coords = st.floats(0.5, 10.5, allow_nan=False)
 
@@ -110,7 +111,7 @@ def test_the_shapes_are_where_the_state_says():
     shapes = {s.key: s for s in _build(safety=0.25)}
     walls = shapes[('walls', 0)].points
     assert walls[0] == walls[-1] and {(x, y) for x, y, _ in walls} == {
-        (0.0, 0.0), (11.088889, 0.0), (11.088889, 11.088889), (0.0, 11.088889)}
+        (0.0, 0.0), (W, 0.0), (W, W), (0.0, W)}
     slots = mk.settled_slots(np.array([[1.0, 1.0], [2.0, 5.0], [6.0, 4.0], [5.0, 2.0]]), SQUARE, 0.0)
     for i in range(4):
         assert shapes[('slots', i)].position[:2] == pytest.approx(tuple(slots[i]))

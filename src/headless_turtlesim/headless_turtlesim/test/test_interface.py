@@ -15,8 +15,9 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import Empty, Trigger
 from turtlesim.msg import Color, Pose
 from turtlesim.srv import Kill, SetPen, Spawn, TeleportAbsolute, TeleportRelative
+from headless_turtlesim.kinematics import WORLD
 
-W = 11.088889122009277
+W = WORLD
 C = W / 2
 PI = 3.14159265
 MD5 = {'turtlesim/Pose': '863b248d5016ca62ea2e895ae5265cf9',

@@ -8,8 +8,9 @@ import rostest
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
 from turtlesim.msg import Pose
+from headless_turtlesim.kinematics import WORLD
 
-W = 11.088889122009277
+W = WORLD
 FACTOR = 10.0
 
 
