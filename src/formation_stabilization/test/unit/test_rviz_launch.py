@@ -46,7 +46,8 @@ def test_rviz_true_starts_rviz_with_the_workspace_config_and_the_markers(path):
     # the markers read the config where the formation node has it: loaded once
     assert not [p for p in cfg.params if p.startswith('/formation_markers/') and p != '/formation_markers/safety_distance']
     assert '/formation_stabilization/adjacency' in cfg.params
-    assert '/formation_markers/safety_distance' not in cfg.params     # safety off: no circles
+    # the safety filter is on by default: its circles, half the default distance apart
+    assert cfg.params['/formation_markers/safety_distance'].value == 0.5
 
 
 @pytest.mark.parametrize('path', [LAUNCH_FILES[0], LAUNCH_FILES[3]], ids=os.path.basename)
@@ -58,6 +59,11 @@ def test_rviz_is_off_by_default(path):
 def test_with_the_safety_filter_the_markers_draw_its_circles():
     cfg = load_launch(LAUNCH_FILES[0], 'rviz:=true', 'safety:=true', 'safety_distance:=0.7')
     assert cfg.params['/formation_markers/safety_distance'].value == 0.7
+
+
+def test_without_the_safety_filter_no_circles():
+    cfg = load_launch(LAUNCH_FILES[0], 'rviz:=true', 'safety:=false')
+    assert '/formation_markers/safety_distance' not in cfg.params
 
 
 @pytest.fixture(scope='module')
