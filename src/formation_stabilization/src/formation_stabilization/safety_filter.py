@@ -121,10 +121,19 @@ class SafetyFilterNode:
             out[seen] = res.cmd
             out[~fresh] = 0.0
             self._report(now, np.flatnonzero(seen), poses, np.where((active & fresh)[seen, None], wanted, 0.0), res)
-        blind = [self.agents[i] for i in np.flatnonzero(active & ~fresh)]
-        if blind:
-            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no fresh robot_pose from %s: zero velocity'
-                                   % ', '.join(blind))
+        blind = np.flatnonzero(active & ~fresh)
+        if len(blind):
+            # Not yet seen (start-up) or its publisher gone (a stopped node, as at shutdown):
+            # INFO. Stale on a live connection: a fault worth a WARN.
+            stalled = [self.agents[i] for i in blind
+                       if seen[i] and self.subs[2 * i].get_num_connections() > 0]
+            quiet = [self.agents[i] for i in blind if self.agents[i] not in stalled]
+            if stalled:
+                rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no fresh robot_pose from %s: zero velocity'
+                                       % ', '.join(stalled))
+            if quiet:
+                rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: no robot_pose (yet, or its node stopped) from '
+                                       '%s: zero velocity' % ', '.join(quiet))
         for i in np.flatnonzero(active):
             cmd = Twist()
             cmd.linear.x, cmd.angular.z = out[i]
