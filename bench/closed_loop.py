@@ -21,7 +21,12 @@ with a_ij = 1/(n-1), h = 0.25, a circle of radius 3 m; for n = 4 that is a squar
               cmd_vel the client sees, the newest robot_pose it had seen (pose_conv stamps it
               with the simulated time of the pose): simulated and wall seconds, median and
               99th percentile;
-  stale       warnings with "stale" or "silent" in them on /rosout_agg during the run.
+  stale       warnings with "stale" or "silent" in them on /rosout_agg during the run;
+  profile     CPU milliseconds per simulated step (16 ms) of each kind of process (pose_conv,
+              first_turn_then_move, robot_nodes, turtlesim, formation_stabilization, rosmaster...;
+              every agent's summed) from the first update to the formation reached: where the
+              time of a step goes (this client's own process, which also takes every /clock and
+              two turtles' poses and commands, is not counted).
 Each run is a process of its own (rospy cannot re-init a node). Prints a Markdown table.
 """
 import argparse
@@ -43,6 +48,7 @@ from formation_stabilization.roslaunch_process import (alive, free_port, launch_
                                                       wait_for_launch)
 
 RADIUS = 3.0
+DT = 0.016          # turtlesim's step, simulated s
 CLK_TCK = os.sysconf('SC_CLK_TCK')
 
 
@@ -70,6 +76,38 @@ def proc_stats(procs):
         except (OSError, IndexError, ValueError):
             pass
     return cpu, rss
+
+
+def node_label(pid):
+    """What a process of the launch is, for the per-node profile: its node name without the agent
+    namespace (``pose_conv``, ``first_turn_then_move``, ``robot_nodes``...), or its program."""
+    try:
+        with open('/proc/%d/cmdline' % pid) as f:
+            argv = f.read().split('\0')
+    except OSError:
+        return None
+    for a in argv:
+        if a.startswith('__name:='):
+            return a[len('__name:='):]
+    for a in argv[:3]:
+        base = os.path.basename(a)
+        if base in ('rosmaster', 'roslaunch', 'rosout'):
+            return base
+    return os.path.basename(argv[0]) if argv else None
+
+
+def cpu_by_node(procs):
+    """{label: CPU seconds} of the processes still alive, summed over processes of one label."""
+    out = {}
+    for pid, _ in alive(procs):
+        label = node_label(pid)
+        try:
+            with open('/proc/%d/stat' % pid) as f:
+                fields = f.read().rsplit(')', 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        out[label] = out.get(label, 0.0) + (int(fields[11]) + int(fields[12])) / CLK_TCK
+    return out
 
 
 def pct(values, q):
@@ -130,6 +168,8 @@ def one_run(n, seed, extra, wall_limit):
         watcher = StatusWatcher(fs + '/status')
         if watcher.wait(started, wall_timeout=max(0.0, deadline - time.monotonic())) is None:
             return {'error': 'never started'}
+        procs |= launch_processes(proc.pid)
+        cpu_at_start = cpu_by_node(procs)
         t_start_wall, t_start_sim = time.monotonic(), rospy.get_time()
         startup = t_start_wall - t_launch
         lat.clear()
@@ -142,7 +182,12 @@ def one_run(n, seed, extra, wall_limit):
             st = watcher.wait(lambda s: s.reached, wall_timeout=0.5)
         t_end_wall, t_end_sim = time.monotonic(), rospy.get_time()
         procs |= launch_processes(proc.pid)
+        cpu_at_end = cpu_by_node(procs)
         cpu, rss = proc_stats(procs)
+        steps = (t_end_sim - t_start_sim) / DT
+        # CPU per simulated step, by node, while the formation forms (start-up excluded)
+        per_step = {k: 1e3 * (v - cpu_at_start.get(k, 0.0)) / steps for k, v in cpu_at_end.items()
+                    if steps > 0} if steps > 0 else {}
         reached_in = float(st.reached_in)
         watcher.close()
         final = [rospy.wait_for_message('/turtle%d/pose' % k, Pose, timeout=30)
@@ -156,7 +201,8 @@ def one_run(n, seed, extra, wall_limit):
                 'cpu_s': cpu, 'cpu_per_wall_s': cpu / (t_end_wall - t_launch), 'peak_rss_mb': rss,
                 'processes': len(procs), 'latency_sim_median': pct(sims, 50), 'latency_sim_p99': pct(sims, 99),
                 'latency_wall_median': pct(walls, 50), 'latency_wall_p99': pct(walls, 99),
-                'latency_samples': len(lat), 'stale_warnings': len(stale),
+                'latency_samples': len(lat), 'cpu_ms_per_step': per_step,
+                'cpu_ms_per_step_total': sum(per_step.values()), 'stale_warnings': len(stale),
                 'stale_warnings_after_start': len(stale) - stale_at_start, 'wall_s': t_end_wall - t_launch}
     finally:
         stop_roslaunch(proc)
@@ -188,6 +234,25 @@ def table(rows, one_process):
             fmt(r['latency_sim_p99'] and r['latency_sim_p99'] * 1e3, '%.0f'),
             fmt(r['latency_wall_median'] and r['latency_wall_median'] * 1e3, '%.1f'),
             fmt(r['latency_wall_p99'] and r['latency_wall_p99'] * 1e3, '%.1f'), r['stale_warnings']))
+    return '\n'.join(lines)
+
+
+def profile_table(rows):
+    """CPU per simulated step by node (ms), the heaviest first: where each figure's time goes."""
+    labels = {}
+    for _, r in rows:
+        for k, v in ((r or {}).get('cpu_ms_per_step') or {}).items():
+            labels[k] = max(labels.get(k, 0.0), v)
+    order = sorted(labels, key=lambda k: -labels[k])
+    if not order:
+        return ''
+    lines = ['| turtles | total | ' + ' | '.join(order) + ' |', '|---:|---:|' + '---:|' * len(order)]
+    for n, r in rows:
+        prof = (r or {}).get('cpu_ms_per_step')
+        if not prof:
+            continue
+        lines.append('| %d | %.2f | ' % (n, sum(prof.values())) + ' | '.join(
+            '%.2f' % prof[k] if k in prof else '' for k in order) + ' |')
     return '\n'.join(lines)
 
 
@@ -233,13 +298,18 @@ def main():
             all_runs[n] = runs
             rows.append((n, median_run(runs)))
     md = table(rows, 'yes' if args.one_process else 'no')
+    prof = profile_table(rows)
     print(md)
+    if prof:
+        print('\nCPU per simulated step (ms, all processes of a kind summed), while the formation forms:\n')
+        print(prof)
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'bench': 'closed_loop', 'one_process': args.one_process, 'seed': args.seed,
                        'runs_per_size': args.runs, 'extra': args.extra, 'load_average': os.getloadavg()[0],
                        'rows': [dict(r or {}, turtles=n) for n, r in rows],
-                       'runs': {str(n): rs for n, rs in all_runs.items()}, 'markdown': md}, f, indent=1)
+                       'runs': {str(n): rs for n, rs in all_runs.items()}, 'markdown': md,
+                       'profile_markdown': prof}, f, indent=1)
     return 0 if rows and all(r and 'error' not in r for _, r in rows) else 1
 
 

@@ -45,10 +45,14 @@ def plan(seeds):
         ('sim_rtf_subscribed', 'sim_rtf.py', ['--seconds', '4', '--subscribed']),
         ('ttf_1x', 'time_to_formation.py', ['--seeds', s, '--rtf', '1']),
         ('ttf_0x', 'time_to_formation.py', ['--seeds', s, '--rtf', '0']),
-        ('closed_loop', 'closed_loop.py', ['--counts', '4,10,20,50,100']),
+        # the report's system (no safety filter: bench/safety.py measures that), by team size,
+        # robot side as separate processes and as one; each takes half of what is left
+        ('closed_loop_one_process', 'closed_loop.py', ['--counts', '4,10,20,50,100', '--one-process',
+                                                       'safety:=false']),
+        ('closed_loop', 'closed_loop.py', ['--counts', '4,10,20,50,100', 'safety:=false']),
     ]
 # By hand (not in make bench, for its 15 minutes): time_to_formation.py --rtf 5 lossy:=true,
-# --rtf 20, --seeds 20; closed_loop.py --one-process (once square.launch has one_process).
+# --rtf 20, --seeds 20.
 
 
 def run(key, script, args, log):
@@ -133,6 +137,21 @@ def algorithm_tables(results):
     return f['markdown'] + ('\n\n' + f['crossover_markdown'] if f.get('crossover_markdown') else '')
 
 
+def closed_loop_tables(results):
+    out = []
+    for key in ('closed_loop_one_process', 'closed_loop'):
+        f = _fig(results, key)
+        if not f:
+            out.append(_missing(results, [key], key.replace('_', ' ')))
+            continue
+        out.append(f['markdown'])
+        if f.get('profile_markdown'):
+            out += ['', 'CPU per simulated step by node (ms; every process of a kind summed), while the '
+                    'formation forms:', '', f['profile_markdown']]
+        out.append('')
+    return '\n'.join(out)
+
+
 def markdown(meta, results):
     out = ['# Benchmarks', '',
            'Written by `make bench` (`bench/run_all.py`) on %s: %s, %d cores, load average %.2f before '
@@ -148,10 +167,12 @@ def markdown(meta, results):
            '## Simulator speed (`bench/sim_rtf.py`, `~real_time_factor` 0, times real time)', '',
            simulator_table(results), '',
            '## Time to formation (`bench/time_to_formation.py`, square.launch)', '', ttf_table(results), '',
-           '## The closed loop by team size (`bench/closed_loop.py`, square.launch, `real_time_factor:=0`)', '',
+           '## The closed loop by team size (`bench/closed_loop.py`, square.launch, `real_time_factor:=0`, '
+           '`safety:=false`)', '',
            'Complete graph, a circle of radius 3 m, seed 0, one run per size; CPU and memory of every process '
-           'of the launch; latency from a simulator pose to the cmd_vel it causes, on two sampled turtles.', '',
-           (_fig(results, 'closed_loop') or {}).get('markdown') or _missing(results, ['closed_loop'], 'closed loop'), '',
+           'of the launch; latency from a simulator pose to the cmd_vel it causes, on two sampled turtles. '
+           'The robot side as one process (`one_process:=true`), then as two processes per turtle.', '',
+           closed_loop_tables(results), '',
            '## Iterations of (1) to a shape error below 1e-6 (`bench/convergence.py`, 100 random starts)', '',
            (_fig(results, 'convergence') or {}).get('markdown') or _missing(results, ['convergence'], 'convergence'), '',
            '## Runs', '', '| benchmark | arguments | wall time (s) | exit |', '|---|---|---:|---:|']

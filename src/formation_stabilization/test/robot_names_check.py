@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest: every agent's robot-side topics, services and parameters have the same names with
 one_process:=true (one robot_nodes process) as with separate pose_conv and first_turn_then_move
-nodes, agent.launch's remaps (lossy:=true, safety:=true) included; each agent's parameters are read where the separate nodes read theirs (turtle2's lower
+nodes, agent.launch's remaps (lossy:=true, safety:=true) included (but for the robot_pose that
+robot_nodes hands to the controller in-process: see expected()); each agent's parameters are read where the separate nodes read theirs (turtle2's lower
 speed cap holds for turtle2 only), and set_enabled pauses one agent only."""
 import os
 import subprocess
@@ -20,12 +21,17 @@ from headless_turtlesim.kinematics import WORLD
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 
 
-def expected(lossy, safety):
+def expected(lossy, safety, handed_over=False):
     """What the separate nodes of an agent publish (pub), subscribe (sub) and offer (srv), relative
-    to the agent's namespace, with agent.launch's remaps for lossy:=true and safety:=true."""
-    return {('sub', 'pose'), ('pub', 'robot_pose_sent' if lossy else 'robot_pose'), ('sub', 'robot_pose'),
-            ('sub', 'goal'), ('pub', 'cmd_vel_wanted' if safety else 'cmd_vel'),
-            ('srv', 'first_turn_then_move/set_enabled')}
+    to the agent's namespace, with agent.launch's remaps for lossy:=true and safety:=true.
+    ``handed_over``: robot_nodes passes pose_conv's robot pose to the controller in-process
+    (~intra_process, when nothing sits between them), so nothing subscribes robot_pose there."""
+    out = {('sub', 'pose'), ('pub', 'robot_pose_sent' if lossy else 'robot_pose'), ('sub', 'robot_pose'),
+           ('sub', 'goal'), ('pub', 'cmd_vel_wanted' if safety else 'cmd_vel'),
+           ('srv', 'first_turn_then_move/set_enabled')}
+    if handed_over:
+        out.discard(('sub', 'robot_pose'))
+    return out
 
 
 def robot_side(node, agent, one_process):
@@ -38,7 +44,8 @@ class RobotNames(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.one_process = rospy.get_param('~one_process')
-        cls.expected = expected(rospy.get_param('~lossy'), rospy.get_param('~safety'))
+        lossy = rospy.get_param('~lossy')
+        cls.expected = expected(lossy, rospy.get_param('~safety'), cls.one_process and not lossy)
         cls.cmd_vel = 'cmd_vel_wanted' if rospy.get_param('~safety') else 'cmd_vel'   # the controllers' output
         cls.deadline = time.monotonic() + rospy.get_param('~wall_limit', 240.0)
         cls.master = rosgraph.Master(rospy.get_name())
@@ -138,7 +145,8 @@ class RobotNames(unittest.TestCase):
                 (['_agents:=[turtle9]'], ['/turtle9/first_turn_then_move/rate', '/turtle9/pose_conv/publish_tf']),
                 (['_agents:=[turtle8]', '_pose_conv_remap:={cmd_vel: x}'], ['~pose_conv_remap']),
                 (['_agents:=[turtle8, turtle8]'], ['~agents']),
-                (['_agents:=[turtle8]', '_tick:=sometimes'], ['~tick'])):
+                (['_agents:=[turtle8]', '_tick:=sometimes'], ['~tick']),
+                (['_agents:=[turtle8]', '_intra_process:=maybe'], ['~intra_process'])):
             p = subprocess.Popen(['rosrun', 'formation_stabilization', 'robot_nodes', '__name:=robot_nodes_bad']
                                  + args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
                                  universal_newlines=True)

@@ -26,11 +26,13 @@ class FirstTurnThenMoveNode(object):
     node's namespace, remappable); ``service``: the name of set_enabled. formation_stabilization's
     one-process ``robot_nodes`` node gives each agent's object fully resolved names
     (``/turtle2/goal``, ``/turtle2/first_turn_then_move/set_enabled``) and a ``label`` naming
-    the agent. tick() is called by the owner's loop (run_ticks).
+    the agent. tick() is called by the owner's loop (run_ticks). ``local_pose``: the robot pose
+    comes from a pose_conv in this process, which calls on_pose itself (robot_nodes): no
+    subscription to robot_pose then.
     """
 
     def __init__(self, controller, frame_id, timeout, workspace=None, topics=None,
-                 service='~set_enabled', label='first_turn_then_move'):
+                 service='~set_enabled', label='first_turn_then_move', local_pose=False):
         names = dict(robot_pose='robot_pose', goal='goal', cmd_vel='cmd_vel')
         names.update(topics or {})
         self.controller = controller
@@ -42,8 +44,9 @@ class FirstTurnThenMoveNode(object):
         self.report = InputReport(timeout, LOG_PERIOD, STALE_GRACE)
         self._next_warn = {}
         self.pub = rospy.Publisher(names['cmd_vel'], Twist, queue_size=1)
-        self.subs = {POSE: rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1),
-                     GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
+        self.subs = {GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
+        if not local_pose:
+            self.subs[POSE] = rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1)
         self.enabled = True
         self.service = rospy.Service(service, SetBool, self.on_set_enabled)
 

@@ -25,6 +25,14 @@ Private parameters:
     ~first_turn_then_move_remap  the same for the controllers ({cmd_vel: cmd_vel_wanted} for safety:=true)
     ~tick                        'shared' (default: one loop ticks every controller of a rate) or
                                  'per_agent' (one loop per controller, as separate nodes have)
+    ~intra_process               bool (true): each pose_conv hands its robot pose to its agent's
+                                 controller directly, in this process (as nodelets in one manager
+                                 pass messages: no serialisation, no loopback connection, no
+                                 backlog behind the other agents' messages); robot_pose is still
+                                 published for every other node. Only where the controller's
+                                 robot_pose is pose_conv's (not with lossy:=true, where the
+                                 lossy_relay sits between them). false: the controller subscribes
+                                 robot_pose like the separate node.
 """
 import sys
 import threading
@@ -64,6 +72,9 @@ def read_config():
     tick = rospy.get_param('~tick', 'shared')
     if tick not in robot_scope.TICKS:
         problems.append('bad parameter ~tick: must be one of %s, got %r' % (', '.join(robot_scope.TICKS), tick))
+    intra = rospy.get_param('~intra_process', True)
+    if not isinstance(intra, bool):
+        problems.append('bad parameter ~intra_process: must be a bool, got %r' % (intra,))
     if problems:
         fatal(problems)
     per_agent, warnings = {}, []
@@ -80,36 +91,39 @@ def read_config():
         fatal(problems)
     for text in warnings:
         rospy.logwarn('robot_nodes: ' + text)
-    return agents, remaps, tick, per_agent
+    return agents, remaps, tick, intra, per_agent
 
 
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
-    agents, remaps, tick, per_agent = read_config()
+    agents, remaps, tick, intra, per_agent = read_config()
     broadcaster = None
-    controllers, rates = {}, {}
+    controllers, rates, direct = {}, {}, 0
     for agent in agents:
         (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace) = per_agent[agent]
         if publish_tf and broadcaster is None:
             broadcaster = tf2_ros.TransformBroadcaster()   # one /tf publisher for all
-        topics = robot_scope.topic_names(agent, PC, remaps[PC])
-        PoseConv(frame_id, child, publish_tf, pose_topic=topics['pose'],
-                 robot_pose_topic=topics['robot_pose'], broadcaster=broadcaster,
-                 label='%s/%s' % (agent, PC))
+        pc_topics = robot_scope.topic_names(agent, PC, remaps[PC])
         topics = robot_scope.topic_names(agent, FTM, remaps[FTM])
+        local = intra and topics['robot_pose'] == pc_topics['robot_pose']
         node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), ftm_frame, timeout, workspace,
                                      topics=topics,
                                      service=robot_scope.service_names(agent, FTM)['set_enabled'],
-                                     label='%s/%s' % (agent, FTM))
+                                     label='%s/%s' % (agent, FTM), local_pose=local)
+        PoseConv(frame_id, child, publish_tf, pose_topic=pc_topics['pose'],
+                 robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
+                 label='%s/%s' % (agent, PC), local=[node.on_pose] if local else ())
+        direct += local
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
     groups = robot_scope.tick_groups(rates, tick)
     rospy.loginfo('robot_nodes: %d agents (%s), a pose_conv and a first_turn_then_move each; %d tick '
-                  'loop%s (%s)%s%s' % (
+                  'loop%s (%s)%s%s%s' % (
                       len(agents), ', '.join(agents), len(groups), '' if len(groups) == 1 else 's',
                       ', '.join(sorted('%g Hz' % r for r in {r for r, _ in groups})),
+                      ', robot_pose handed over in-process for %d' % direct if direct else '',
                       ''.join(', %s remapped %s' % (n, remaps[n]) for n in (PC, FTM) if remaps[n]),
                       '' if broadcaster else ', no tf'))
     threads = [threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate),

@@ -23,16 +23,20 @@ class PoseConv(object):
     ``pose_topic``/``robot_pose_topic``: the names subscribed and published (relative by
     default: resolved in the node's namespace, remappable). ``broadcaster``: a shared
     tf2_ros.TransformBroadcaster (one is made when None and ``publish_tf``). ``label`` starts
-    every log line (the one-process node names the agent there).
+    every log line (the one-process node names the agent there). ``local``: callables that get
+    each published robot pose message directly, in this process (the one-process node hands
+    them to the agent's own controller, as a nodelet manager passes messages between nodelets:
+    no serialisation and no loopback connection); the topic is published all the same.
     """
 
     def __init__(self, frame_id, child_frame_id, publish_tf, pose_topic='pose',
-                 robot_pose_topic='robot_pose', broadcaster=None, label='pose_conv'):
+                 robot_pose_topic='robot_pose', broadcaster=None, label='pose_conv', local=()):
         self.frame_id = frame_id
         self.child_frame_id = child_frame_id
         self.publish_tf = publish_tf
         self.label = label
         self._next_warn = 0.0
+        self.local = list(local)
         self.pub = rospy.Publisher(robot_pose_topic, PoseStamped, queue_size=10)
         if publish_tf:
             self.broadcaster = broadcaster or tf2_ros.TransformBroadcaster()
@@ -59,6 +63,8 @@ class PoseConv(object):
         o = out.pose.orientation
         o.x, o.y, o.z, o.w = qx, qy, qz, qw
         self.pub.publish(out)
+        for deliver in self.local:
+            deliver(out)      # the message is not changed after this: receivers may keep it
         # Under sim time two poses can share one clock tick; tf2 listeners warn about
         # TF_REPEATED_DATA for a repeated stamp, so only the first of them goes to tf.
         if self.broadcaster is not None and stamp != self._last_tf_stamp:
