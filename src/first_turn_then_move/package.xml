@@ -13,6 +13,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>rospy</exec_depend>
+  <exec_depend>formation_common</exec_depend>   <!-- the parameter checks -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>headless_turtlesim</exec_depend>   <!-- simulate.py: the turtle's step (kinematics) -->

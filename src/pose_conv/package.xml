@@ -13,6 +13,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>rospy</exec_depend>
+  <exec_depend>formation_common</exec_depend>   <!-- the parameter checks -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>turtlesim</exec_depend>
   <exec_depend>tf2_ros</exec_depend>

@@ -1,6 +1,8 @@
 """ROS-free control law of first_turn_then_move: turn in place, then drive to the goal."""
 import math
 
+from formation_common.params import positive_numbers
+
 TURN = 'turn'
 DRIVE = 'drive'
 STOP = 'stop'
@@ -53,18 +55,8 @@ def min_time_to_goal(x, y, yaw, goal_x, goal_y, max_linear, max_angular):
 
 def validate_params(params):
     """Return a list of (name, reason) for every bad entry of a controller parameter dict."""
-    problems = []
-    for name in DEFAULTS:
-        value = params.get(name, DEFAULTS[name])
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            problems.append((name, 'must be a number, got %r' % (value,)))
-        elif not math.isfinite(value):
-            problems.append((name, 'must be finite, got %r' % (value,)))
-        elif name == 'goal_margin':
-            if value < 0:
-                problems.append((name, 'must be >= 0, got %r' % (value,)))
-        elif value <= 0:
-            problems.append((name, 'must be > 0, got %r' % (value,)))
+    problems = positive_numbers({name: params.get(name, default) for name, default in DEFAULTS.items()},
+                                or_zero=('goal_margin',))
     if not problems:
         p = dict(DEFAULTS, **params)
         if p['reorient_angle'] <= p['angle_tolerance']:

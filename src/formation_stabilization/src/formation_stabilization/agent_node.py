@@ -56,7 +56,7 @@ class AgentNode:
 
     def _on_pose(self, msg, who):
         p = msg.pose.position
-        why = distributed.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
+        why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
             rospy.logwarn_throttle(5.0, 'ignoring %s robot_pose: %s' % (who, why))
             return

@@ -1,20 +1,22 @@
 """Validation of a formation configuration (the node's private parameters), ROS-free.
 
 Every refusal raises ConfigError naming the parameter and the reason, so the node can report
-it in one line and exit; a half-configured formation node never starts.
+it in one line and exit; a half-configured formation node never starts. The checks of single
+values (numbers, names, frames, the workspace) are formation_common.params', shared with the
+robot-side packages; this module adds the formation's own (matrices, the graph, formations)
+and what the formation node and the coordinator refuse at run time (service requests, poses).
 """
 import math
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
+from formation_common import params as checks
 
 from . import algorithm
 
 DEFAULTS = {'h': 0.25, 'theta': 0.0, 'rate': 10.0, 'reached_tolerance': 0.1,
             'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None}
 REQUIRED = ('agents', 'adjacency', 'formations', 'formation')
-_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
 
 
 class ConfigError(ValueError):
@@ -46,22 +48,18 @@ class Config:
         return len(self.agents)
 
 
-def _is_number(v):
-    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+def need(param, reason):
+    """Raises ConfigError(param, reason) for a reason (a formation_common.params check's
+    refusal); nothing for None."""
+    if reason is not None:
+        raise ConfigError(param, reason)
 
 
-def number(param, value, low=None, high=None, low_open=True, high_open=True):
-    """A finite real number, optionally inside (low, high); refuses bools and strings."""
-    if not _is_number(value):
-        raise ConfigError(param, 'must be a number, got %r' % (value,))
-    value = float(value)
-    if not math.isfinite(value):
-        raise ConfigError(param, 'must be finite, got %r' % value)
-    if low is not None and (value <= low if low_open else value < low):
-        raise ConfigError(param, 'must be %s %g, got %g' % ('>' if low_open else '>=', low, value))
-    if high is not None and (value >= high if high_open else value > high):
-        raise ConfigError(param, 'must be %s %g, got %g' % ('<' if high_open else '<=', high, value))
-    return value
+def number(param, value, **bounds):
+    """``value`` as a float: a finite real number (not a bool, not a string) within ``bounds``,
+    formation_common.params.number's (above=, at_least=, below=, at_most=)."""
+    need(param, checks.number(value, **bounds))
+    return float(value)
 
 
 def matrix(param, value, rows=None, cols=None):
@@ -73,7 +71,7 @@ def matrix(param, value, rows=None, cols=None):
         if not isinstance(row, (list, tuple)):
             raise ConfigError(param, 'row %d must be a list, got %r' % (i, row))
         for j, v in enumerate(row):
-            if not _is_number(v):
+            if not checks.is_number(v):
                 raise ConfigError(param, 'entry [%d][%d] is not a number: %r' % (i, j, v))
             if not math.isfinite(float(v)):
                 raise ConfigError(param, 'entry [%d][%d] is not finite: %r' % (i, j, v))
@@ -92,15 +90,15 @@ def matrix(param, value, rows=None, cols=None):
 
 
 def agent_names(value):
-    if not isinstance(value, (list, tuple)) or not value:
-        raise ConfigError('agents', 'must be a non-empty list of names, got %r' % (value,))
-    for v in value:
-        if not isinstance(v, str) or not _NAME.match(v):
-            raise ConfigError('agents', '%r is not a valid ROS name (letter, then letters, digits, _)' % (v,))
-    dup = sorted({v for v in value if list(value).count(v) > 1})
-    if dup:
-        raise ConfigError('agents', 'duplicate names %s' % dup)
+    """~agents: a non-empty list of distinct ROS base names."""
+    need('agents', checks.names(value))
     return list(value)
+
+
+def frame_id(value):
+    """~frame_id: a non-empty frame name."""
+    need('frame_id', checks.frame(value))
+    return value
 
 
 def adjacency(value, n):
@@ -162,12 +160,8 @@ def workspace(ws):
     """``[xmin, ymin, xmax, ymax]`` as a tuple of floats, or None for None."""
     if ws is None:
         return None
-    if not isinstance(ws, (list, tuple)) or len(ws) != 4:
-        raise ConfigError('workspace', 'must be [xmin, ymin, xmax, ymax], got %r' % (ws,))
-    ws = tuple(number('workspace', v) for v in ws)
-    if not (ws[0] < ws[2] and ws[1] < ws[3]):
-        raise ConfigError('workspace', 'needs xmin < xmax and ymin < ymax, got %r' % (list(ws),))
-    return ws
+    need('workspace', checks.workspace(ws))
+    return tuple(float(v) for v in ws)
 
 
 def formation_shape(param, value, n, dim=None):
@@ -210,16 +204,57 @@ def from_params(params, dim=None):
     if not isinstance(active, str) or active not in shapes:
         raise ConfigError('formation', 'unknown formation %r (known: %s)' % (active, ', '.join(sorted(shapes))))
     get = {k: params.get(k, DEFAULTS[k]) for k in DEFAULTS}
-    frame = get['frame_id']
-    if not isinstance(frame, str) or not frame:
-        raise ConfigError('frame_id', 'must be a non-empty string, got %r' % (frame,))
+    frame = frame_id(get['frame_id'])
     ws = workspace(get['workspace'])
     return Config(
         agents=agents, workspace=ws, adjacency=a, formations=shapes, formation=active,
-        h=number('h', get['h'], 0.0, 1.0),
+        h=number('h', get['h'], above=0.0, below=1.0),
         theta=number('theta', get['theta']),
-        rate=number('rate', get['rate'], 0.0),
-        reached_tolerance=number('reached_tolerance', get['reached_tolerance'], 0.0),
-        stale_timeout=number('stale_timeout', get['stale_timeout'], 0.0),
+        rate=number('rate', get['rate'], above=0.0),
+        reached_tolerance=number('reached_tolerance', get['reached_tolerance'], above=0.0),
+        stale_timeout=number('stale_timeout', get['stale_timeout'], above=0.0),
         frame_id=frame,
         anchors=[agents[i] for i in np.flatnonzero(algorithm.out_degrees(a) == 0)])
+
+
+# --- what the formation node and the coordinator refuse at run time -----------------------
+def _request(field_reason):
+    """A refusal of a service request: 'positions: has 1 values, ...' (a request field, not a
+    parameter: no '~')."""
+    return str(field_reason).lstrip('~')
+
+
+def requested_formation(cfg, name, positions, dim):
+    """What a set_formation request (``name``, ``positions``) asks of a ``Config``: returns
+    ((name, Z*), None), with ``name`` one of ``cfg.formations`` or, when empty, 'custom' and the
+    row-major ``positions`` as n x dim; or (None, why) naming the request field refused."""
+    try:
+        if name:
+            if name not in cfg.formations:
+                raise ConfigError('name', 'unknown formation %r (known: %s)'
+                                  % (name, ', '.join(sorted(cfg.formations))))
+            return (name, cfg.formations[name]), None
+        return ('custom', flat_formation(positions, cfg.n, dim)), None
+    except ConfigError as e:
+        return None, _request(e)
+
+
+def requested_rotation(theta):
+    """What a set_rotation request asks: (theta as a float, None), or (None, why) when it is
+    not a finite number."""
+    try:
+        return number('theta', theta), None
+    except ConfigError as e:
+        return None, _request(e)
+
+
+def pose_problem(x, y, frame, expected_frame, ws):
+    """Why a robot pose (position x, y in ``frame``) is to be ignored by a node configured with
+    ``expected_frame`` and workspace ``ws`` (None: none), as a phrase; None when it is usable."""
+    if not (math.isfinite(x) and math.isfinite(y)):
+        return 'a non-finite position (%r, %r)' % (x, y)
+    if ws is not None and not (ws[0] <= x <= ws[2] and ws[1] <= y <= ws[3]):
+        return '(%.3f, %.3f): outside the workspace %s' % (x, y, list(ws))
+    if frame != expected_frame:
+        return 'frame %r: expected %r' % (frame, expected_frame)
+    return None

@@ -22,7 +22,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
-from formation_stabilization import algorithm, config, distributed
+from formation_stabilization import algorithm, config
 from formation_stabilization.monitor import Monitor
 from formation_stabilization.msg import ActiveFormation, FormationStatus
 from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
@@ -63,7 +63,7 @@ class Coordinator:
 
     def _on_pose(self, msg, i):
         p = msg.pose.position
-        why = distributed.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
+        why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
             rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why))
             return
@@ -80,27 +80,18 @@ class Coordinator:
             self._publish_status(self.asked)
 
     def _on_set_formation(self, req):
-        try:
-            if req.name:
-                if req.name not in self.cfg.formations:
-                    raise config.ConfigError('name', 'unknown formation %r (known: %s)'
-                                             % (req.name, ', '.join(sorted(self.cfg.formations))))
-                name, z = req.name, self.cfg.formations[req.name]
-            else:
-                name, z = 'custom', config.flat_formation(req.positions, self.cfg.n, DIM)
-        except config.ConfigError as e:
-            why = str(e).lstrip('~')   # a request field, not a parameter
+        asked, why = config.requested_formation(self.cfg, req.name, req.positions, DIM)
+        if why is not None:
             rospy.logwarn('set_formation refused: %s' % why)
             return SetFormationResponse(False, why)
+        name, z = asked
         self._select(name, z, self.theta)
         rospy.loginfo("formation set to '%s' (the agents follow %s)" % (name, self.active_pub.resolved_name))
         return SetFormationResponse(True, "formation '%s' active" % name)
 
     def _on_set_rotation(self, req):
-        try:
-            theta = config.number('theta', req.theta)
-        except config.ConfigError as e:
-            why = str(e).lstrip('~')
+        theta, why = config.requested_rotation(req.theta)
+        if why is not None:
             rospy.logwarn('set_rotation refused: %s' % why)
             return SetRotationResponse(False, why)
         self._select(self.name, self.z, theta)

@@ -10,6 +10,7 @@ agent keeps its own row of b (``algorithm.agent_b``) and computes its goal with
 import math
 
 import numpy as np
+from formation_common import params as checks
 
 from . import algorithm, config
 
@@ -39,8 +40,7 @@ def agent_config(name, params):
     """Validates a formation_agent's private parameters (a dict without '~'); ConfigError names
     the parameter. ``neighbours`` maps each neighbour's name to its weight a_ij > 0 (empty: the
     agent anchors the formation, it holds its position)."""
-    if not isinstance(name, str) or not config._NAME.match(name):
-        raise config.ConfigError('agent', '%r is not a valid agent name' % (name,))
+    config.need('agent', checks.base_name(name))
     if 'neighbours' not in params:
         raise config.ConfigError('neighbours', 'missing (required parameter: {name: weight})')
     nb = params['neighbours']
@@ -48,25 +48,23 @@ def agent_config(name, params):
         raise config.ConfigError('neighbours', 'must be a map {name: weight}, got %r' % (nb,))
     weights = {}
     for j, w in nb.items():
-        if not isinstance(j, str) or not config._NAME.match(j):
-            raise config.ConfigError('neighbours', '%r is not a valid agent name' % (j,))
+        reason = checks.base_name(j)
+        if reason is not None:
+            raise config.ConfigError('neighbours', 'a neighbour ' + reason)
         if j == name:
             raise config.ConfigError('neighbours', 'an agent is not its own neighbour (%s)' % j)
-        weights[j] = config.number('neighbours/%s' % j, w, 0.0)
+        weights[j] = config.number('neighbours/%s' % j, w, above=0.0)
     get = {k: params.get(k, DEFAULTS[k]) for k in DEFAULTS}
-    frame = get['frame_id']
-    if not isinstance(frame, str) or not frame:
-        raise config.ConfigError('frame_id', 'must be a non-empty string, got %r' % (frame,))
     seed = get['seed']
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
-        raise config.ConfigError('seed', 'must be a non-negative integer, got %r' % (seed,))
+    if seed is not None:
+        config.need('seed', checks.integer(seed, at_least=0))
     return AgentConfig(
         name=name, neighbours=weights,
-        h=config.number('h', get['h'], 0.0, 1.0),
-        rate=config.number('rate', get['rate'], 0.0),
-        stale_timeout=config.number('stale_timeout', get['stale_timeout'], 0.0),
-        frame_id=frame, workspace=config.workspace(get['workspace']),
-        jitter=config.number('jitter', get['jitter'], 0.0, 1.0, low_open=False),
+        h=config.number('h', get['h'], above=0.0, below=1.0),
+        rate=config.number('rate', get['rate'], above=0.0),
+        stale_timeout=config.number('stale_timeout', get['stale_timeout'], above=0.0),
+        frame_id=config.frame_id(get['frame_id']), workspace=config.workspace(get['workspace']),
+        jitter=config.number('jitter', get['jitter'], at_least=0.0, below=1.0),
         seed=seed)
 
 
@@ -83,17 +81,6 @@ def agent_params(cfg):
             p['workspace'] = list(cfg.workspace)
         out[name] = p
     return out
-
-
-def pose_problem(x, y, frame_id, expected_frame, workspace):
-    """Why a robot pose is to be ignored (a phrase), or None when it is usable."""
-    if not (math.isfinite(x) and math.isfinite(y)):
-        return 'a non-finite position (%r, %r)' % (x, y)
-    if workspace is not None and not (workspace[0] <= x <= workspace[2] and workspace[1] <= y <= workspace[3]):
-        return '(%.3f, %.3f): outside the workspace %s' % (x, y, list(workspace))
-    if frame_id != expected_frame:
-        return 'frame %r: expected %r' % (frame_id, expected_frame)
-    return None
 
 
 def clamp(p, workspace):

@@ -86,17 +86,9 @@ class FormationNode:
     def _on_pose(self, msg, i):
         p = msg.pose.position
         name = self.cfg.agents[i]
-        if not (math.isfinite(p.x) and math.isfinite(p.y)):
-            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose with a non-finite position (%r, %r)' % (name, p.x, p.y))
-            return
-        ws = self.cfg.workspace
-        if ws is not None and not (ws[0] <= p.x <= ws[2] and ws[1] <= p.y <= ws[3]):
-            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose (%.3f, %.3f): outside the workspace %s'
-                                   % (name, p.x, p.y, list(ws)))
-            return
-        if msg.header.frame_id != self.cfg.frame_id:
-            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose in frame %r: expected %r'
-                                   % (name, msg.header.frame_id, self.cfg.frame_id))
+        why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
+        if why is not None:
+            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (name, why))
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:
@@ -108,19 +100,11 @@ class FormationNode:
             self.stamps[i] = stamp
 
     def _on_set_formation(self, req):
-        n = self.cfg.n
-        try:
-            if req.name:
-                if req.name not in self.cfg.formations:
-                    raise config.ConfigError('name', 'unknown formation %r (known: %s)'
-                                             % (req.name, ', '.join(sorted(self.cfg.formations))))
-                name, z = req.name, self.cfg.formations[req.name]
-            else:
-                name, z = 'custom', config.flat_formation(req.positions, n, DIM)
-        except config.ConfigError as e:
-            why = str(e).lstrip('~')   # a request field, not a parameter
+        asked, why = config.requested_formation(self.cfg, req.name, req.positions, DIM)
+        if why is not None:
             rospy.logwarn('set_formation refused: %s' % why)
             return SetFormationResponse(False, why)
+        name, z = asked
         with self.lock:
             self._select(name, z, self.theta)
             self.change += 1
@@ -129,10 +113,8 @@ class FormationNode:
         return SetFormationResponse(True, "formation '%s' active" % name)
 
     def _on_set_rotation(self, req):
-        try:
-            theta = config.number('theta', req.theta)
-        except config.ConfigError as e:
-            why = str(e).lstrip('~')
+        theta, why = config.requested_rotation(req.theta)
+        if why is not None:
             rospy.logwarn('set_rotation refused: %s' % why)
             return SetRotationResponse(False, why)
         with self.lock:

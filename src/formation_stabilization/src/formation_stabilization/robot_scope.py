@@ -6,7 +6,7 @@ take launch-file remaps of those names, and read their private parameters under 
 (``/turtle2/pose_conv/frame_id``). Hosted together in one process, each agent's objects get the
 same names fully resolved from here, so that nothing outside can tell the two apart.
 """
-import re
+from formation_common import params as checks
 
 # Each hosted node's relative names (topics, then services) as the separate node uses them.
 TOPICS = {
@@ -15,7 +15,6 @@ TOPICS = {
 }
 SERVICES = {'pose_conv': (), 'first_turn_then_move': ('set_enabled',)}
 TICKS = ('shared', 'per_agent')
-_BASE_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
 
 
 def agent_namespace(agent):
@@ -44,14 +43,8 @@ def service_names(agent, node):
 
 def check_agents(agents):
     """Problems (texts) with a list of agent names: each must be a ROS base name, no repeats."""
-    if not isinstance(agents, list) or not agents:
-        return ['must be a non-empty list of agent names, got %r' % (agents,)]
-    problems = ['%r is not a ROS base name (a letter, then letters, digits, _)' % (a,)
-                for a in agents if not isinstance(a, str) or not _BASE_NAME.match(a)]
-    repeated = sorted({a for a in agents if isinstance(a, str) and agents.count(a) > 1})
-    if repeated:
-        problems.append('names repeated: %s' % ', '.join(repeated))
-    return problems
+    reason = checks.names(agents)
+    return [] if reason is None else [reason]
 
 
 def check_remap(node, remap):
@@ -65,7 +58,7 @@ def check_remap(node, remap):
     for key, value in remap.items():
         if key not in TOPICS[node]:
             problems.append('%r is not a topic of %s (%s)' % (key, node, ', '.join(TOPICS[node])))
-        elif not isinstance(value, str) or not _BASE_NAME.match(value):
+        elif checks.base_name(value) is not None:
             problems.append('%s: %r is not a relative base name' % (key, value))
     return problems
 

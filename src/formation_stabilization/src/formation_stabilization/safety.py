@@ -34,6 +34,7 @@ import functools
 import math
 
 import numpy as np
+from formation_common.params import positive_numbers
 
 from headless_turtlesim.kinematics import WORLD
 
@@ -51,23 +52,14 @@ DEFAULTS = dict(
     bias_range=0.3,        # m beyond Ds where the right bias starts
 )
 
+# the parameters that may be 0 (every other one must be > 0)
+MAY_BE_ZERO = ('buffer', 'wall_margin', 'bias', 'bias_range')
 
 
 def validate(params):
     """Return a list of (name, reason) for every bad filter parameter."""
-    problems = []
-    for name, default in DEFAULTS.items():
-        value = params.get(name, default)
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            problems.append((name, 'must be a number, got %r' % (value,)))
-        elif not math.isfinite(value):
-            problems.append((name, 'must be finite, got %r' % (value,)))
-        elif name in ('bias', 'buffer', 'wall_margin', 'bias_range'):
-            if value < 0:
-                problems.append((name, 'must be >= 0, got %r' % (value,)))
-        elif value <= 0:
-            problems.append((name, 'must be > 0, got %r' % (value,)))
-    return problems
+    return positive_numbers({name: params.get(name, default) for name, default in DEFAULTS.items()},
+                            or_zero=MAY_BE_ZERO)
 
 
 @functools.lru_cache(maxsize=None)

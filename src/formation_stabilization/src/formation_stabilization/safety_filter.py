@@ -42,6 +42,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64, String
 
 from first_turn_then_move.control import quaternion_yaw
+from formation_common import params as checks
 from formation_stabilization import safety
 from formation_stabilization.status import configured_agents
 from headless_turtlesim.kinematics import WORLD
@@ -172,31 +173,20 @@ class SafetyFilterNode:
 
 def read_params():
     """The node's private parameters, checked; logfatal naming each bad one, then exit 1."""
-    problems = []
     agents = configured_agents()
-    if not isinstance(agents, list) or not agents or not all(isinstance(a, str) and a for a in agents) \
-            or len(set(agents)) != len(agents):
-        problems.append(('agents', 'must be a non-empty list of distinct names, got %r' % (agents,)))
     fparams = {k: rospy.get_param('~' + k, v) for k, v in safety.DEFAULTS.items()}
-    problems += safety.validate(fparams)
     opts = {k: rospy.get_param('~' + k, v) for k, v in NODE_DEFAULTS.items()}
-    for k, v in opts.items():
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-            problems.append((k, 'must be a finite number > 0, got %r' % (v,)))
-    if not problems and fparams['gamma'] / opts['rate'] > 1.0:
-        problems.append(('gamma', 'gamma / rate must be <= 1 for the barrier to hold between steps, '
-                         'got %g / %g' % (fparams['gamma'], opts['rate'])))
     ws = rospy.get_param('~workspace', [0.0, 0.0, WORLD, WORLD])
-    if not (isinstance(ws, list) and len(ws) == 4
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in ws)
-            and ws[0] < ws[2] and ws[1] < ws[3]):
-        problems.append(('workspace', 'must be [xmin, ymin, xmax, ymax] with xmin < xmax, ymin < ymax, got %r' % (ws,)))
     frame_id = rospy.get_param('~frame_id', 'world')
-    if not isinstance(frame_id, str) or not frame_id.lstrip('/'):
-        problems.append(('frame_id', 'must be a non-empty frame name, got %r' % (frame_id,)))
+    problems = checks.named('~', [('agents', checks.names(agents))] + safety.validate(fparams)
+                            + checks.positive_numbers(opts)
+                            + [('workspace', checks.workspace(ws)), ('frame_id', checks.frame(frame_id))])
+    if not problems and fparams['gamma'] / opts['rate'] > 1.0:
+        problems.append(('~gamma', 'gamma / rate must be <= 1 for the barrier to hold between steps, '
+                         'got %g / %g' % (fparams['gamma'], opts['rate'])))
     if problems:
         for name, reason in problems:
-            rospy.logfatal('safety_filter: bad parameter ~%s: %s' % (name, reason))
+            rospy.logfatal('safety_filter: bad parameter %s: %s' % (name, reason))
         sys.exit(1)
     return agents, safety.SafetyFilter(world=ws, **fparams), {k: float(v) for k, v in opts.items()}, frame_id
 

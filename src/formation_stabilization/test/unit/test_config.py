@@ -61,4 +61,36 @@ def test_flat_formation():
 
 def test_booleans_are_not_numbers():
     with pytest.raises(config.ConfigError, match='~h'):
-        config.number('h', True, 0.0, 1.0)
+        config.number('h', True, above=0.0, below=1.0)
+
+
+def test_pose_problem():
+    """The one pose check of the formation node, the coordinator and formation_agent."""
+    assert config.pose_problem(1.0, 2.0, 'world', 'world', (0, 0, 11, 11)) is None
+    assert config.pose_problem(11.0, 0.0, 'world', 'world', (0, 0, 11, 11)) is None   # the edge is inside
+    assert 'non-finite' in config.pose_problem(float('nan'), 2.0, 'world', 'world', None)
+    assert 'non-finite' in config.pose_problem(1.0, float('inf'), 'world', 'world', None)
+    assert 'outside' in config.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11))
+    assert 'outside' in config.pose_problem(2.0, -0.1, 'world', 'world', (0, 0, 11, 11))
+    assert config.pose_problem(1.0, 2.0, 'map', 'world', None) == "frame 'map': expected 'world'"
+
+
+def test_requested_formation():
+    cfg = config.from_params(default_config(), dim=2)
+    (name, z), why = config.requested_formation(cfg, 'line', [], 2)
+    assert why is None and name == 'line' and z.tolist() == [[0, 0], [1, 1], [2, 2], [3, 3]]
+    (name, z), why = config.requested_formation(cfg, '', [0, 0, 1, 0, 1, 1, 0, 1], 2)
+    assert why is None and name == 'custom' and z.tolist() == [[0, 0], [1, 0], [1, 1], [0, 1]]
+    got, why = config.requested_formation(cfg, 'hexagon', [], 2)
+    assert got is None and why == "name: unknown formation 'hexagon' (known: line, square)"
+    got, why = config.requested_formation(cfg, '', [1.0], 2)
+    assert got is None and why.startswith('positions: has 1 values, expected 8')
+    got, why = config.requested_formation(cfg, '', [0] * 7 + [float('nan')], 2)
+    assert got is None and why.startswith('positions:') and 'not finite' in why
+
+
+def test_requested_rotation():
+    assert config.requested_rotation(0.5) == (0.5, None)
+    assert config.requested_rotation(-3) == (-3.0, None)
+    assert config.requested_rotation(float('nan')) == (None, 'theta: must be finite, got nan')
+    assert config.requested_rotation(float('inf'))[1] == 'theta: must be finite, got inf'

@@ -273,13 +273,6 @@ def test_next_period_jitter_bounds():
     assert _agent('turtle0').next_period(rng) == 0.1
 
 
-def test_pose_problem():
-    assert distributed.pose_problem(1.0, 2.0, 'world', 'world', (0, 0, 11, 11)) is None
-    assert 'non-finite' in distributed.pose_problem(float('nan'), 2.0, 'world', 'world', None)
-    assert 'outside' in distributed.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11))
-    assert 'frame' in distributed.pose_problem(1.0, 2.0, 'map', 'world', None)
-
-
 # --- the coordinator's monitor -------------------------------------------------------------------
 def test_monitor_started_reached_left_and_silent():
     from formation_stabilization.monitor import HOLD, Monitor

@@ -1,5 +1,7 @@
 """ROS-free reading and checking of pose_conv's parameters, wherever they live (the node's
 private namespace, or /<agent>/pose_conv/ for the one-process robot_nodes)."""
+from formation_common import params as checks
+
 from pose_conv.conversion import child_frame_from_namespace
 
 
@@ -11,11 +13,7 @@ def check_params(get, namespace, prefix='~'):
     frame_id = get('frame_id', 'world')
     child = get('child_frame_id', child_frame_from_namespace(namespace))
     publish_tf = get('publish_tf', True)
-    problems = []
-    for name, value in (('frame_id', frame_id), ('child_frame_id', child)):
-        if not isinstance(value, str) or not value.strip('/'):
-            problems.append('parameter %s%s must be a non-empty frame name, got %r'
-                            % (prefix, name, value))
-    if not isinstance(publish_tf, bool):
-        problems.append('parameter %spublish_tf must be a bool, got %r' % (prefix, publish_tf))
+    problems = ['parameter %s %s' % named for named in checks.named(prefix, [
+        ('frame_id', checks.frame(frame_id)), ('child_frame_id', checks.frame(child)),
+        ('publish_tf', checks.boolean(publish_tf))])]
     return (None if problems else (frame_id, child, publish_tf)), problems

@@ -1,0 +1,1 @@
+"""Plain-Python pieces shared by the workspace's packages (no ROS imports)."""
