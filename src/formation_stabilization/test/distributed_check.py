@@ -5,7 +5,6 @@ system state lists them; an agent killed with SIGKILL is respawned and rejoins (
 reached, then a rotation of it, which the respawned agent must take from the latched topic)."""
 import math
 import os
-import signal
 import sys
 import time
 import unittest
@@ -19,7 +18,7 @@ from std_msgs.msg import Float64
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e_check import wait_formation  # noqa: E402
-from respawn_check import pid_of  # noqa: E402
+from respawn_check import kill_and_await_respawn  # noqa: E402
 from formation_stabilization.srv import SetRotation  # noqa: E402
 
 FS = '/formation_stabilization'
@@ -78,20 +77,7 @@ class Distributed(unittest.TestCase):
 
     def test_2_killed_agent_rejoins(self):
         wait_formation(self, 'octagon', 240.0)
-        node = '/%s/formation_agent' % VICTIM
-        pid = pid_of(node)
-        os.kill(pid, signal.SIGKILL)
-        rospy.loginfo('killed %s (pid %d)' % (node, pid))
-        deadline = time.monotonic() + 60.0
-        while True:                      # respawned: a new pid answers under the same name
-            try:
-                if pid_of(node) != pid:
-                    break
-            except Exception:
-                pass
-            self.assertLess(time.monotonic(), deadline, '%s was not respawned' % node)
-            time.sleep(0.2)
-        rospy.loginfo('%s respawned' % node)
+        kill_and_await_respawn(self, '/%s/formation_agent' % VICTIM, 60.0)
         # The respawned agent publishes goals again (it found the formation on the latched topic).
         goals = []
         sub = rospy.Subscriber('/%s/goal' % VICTIM, rospy.AnyMsg, lambda m: goals.append(time.monotonic()))

@@ -42,6 +42,24 @@ def pid_of(node):
     return pid
 
 
+def kill_and_await_respawn(test, node, timeout):
+    """SIGKILL to ``node``'s process, then wait (``test`` fails after ``timeout`` wall s) until
+    roslaunch has respawned it: a new pid answers under the same name."""
+    pid = pid_of(node)
+    os.kill(pid, signal.SIGKILL)
+    rospy.loginfo('killed %s (pid %d)' % (node, pid))
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            if pid_of(node) != pid:
+                break
+        except Exception:   # not registered again yet, or its old URI no longer answers
+            pass
+        test.assertLess(time.monotonic(), deadline, '%s was not respawned' % node)
+        time.sleep(0.2)
+    rospy.loginfo('%s respawned' % node)
+
+
 class Poses:
     """After ``mark()``, each agent's last pose from the simulator that dies and its first from the
     restarted one: the first after a gap of GAP wall seconds, turtlesim's default pose excepted
@@ -84,21 +102,9 @@ class Respawn(unittest.TestCase):
         self.assertIn('turtle1', agents)   # turtlesim's own turtle is one of them: checked too
         poses = Poses(agents)
         for node in VICTIMS:
-            pid = pid_of(node)
             if node == SIMULATOR:
                 self.assertEqual(poses.mark(), sorted(agents))
-            os.kill(pid, signal.SIGKILL)
-            rospy.loginfo('killed %s (pid %d)' % (node, pid))
-            deadline = time.monotonic() + 30.0
-            while True:                      # respawned: a new pid answers under the same name
-                try:
-                    if pid_of(node) != pid:
-                        break
-                except Exception:
-                    pass
-                self.assertLess(time.monotonic(), deadline, '%s was not respawned' % node)
-                time.sleep(0.2)
-            rospy.loginfo('%s respawned' % node)
+            kill_and_await_respawn(self, node, 30.0)
             if node == SIMULATOR:
                 self.check_restored(poses, agents)
             took, touched = wait_formation(self, 'square', 90.0)
