@@ -1,7 +1,7 @@
 """ROS-free control law of first_turn_then_move: turn in place, then drive to the goal."""
 import math
 
-from formation_common.params import positive_numbers
+from formation_common.params import positive_numbers, settings
 
 TURN = 'turn'
 DRIVE = 'drive'
@@ -79,15 +79,8 @@ class FirstTurnThenMove(object):
     """
 
     def __init__(self, **params):
-        unknown = set(params) - set(DEFAULTS)
-        if unknown:
-            raise ValueError('unknown parameters: %s' % ', '.join(sorted(unknown)))
-        problems = validate_params(params)
-        if problems:
-            raise ValueError('; '.join('%s %s' % p for p in problems))
-        p = dict(DEFAULTS, **params)
-        for name, value in p.items():
-            setattr(self, name, float(value))
+        for name, value in settings(params, DEFAULTS, validate_params).items():
+            setattr(self, name, value)
         self.mode = None
         self.switches = 0
 

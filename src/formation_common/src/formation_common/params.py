@@ -114,6 +114,19 @@ def names(value):
     return '; '.join(reasons) or None
 
 
+def settings(given, defaults, validate):
+    """A tuning dict for a constructor: ``defaults`` updated with ``given``, every value a float.
+    Raises ValueError naming every unknown name, or every (name, reason) of ``validate(given)``
+    (a function such as one made of ``positive_numbers``)."""
+    unknown = set(given) - set(defaults)
+    if unknown:
+        raise ValueError('unknown parameters: %s' % ', '.join(sorted(unknown)))
+    problems = validate(given)
+    if problems:
+        raise ValueError('; '.join('%s %s' % p for p in problems))
+    return {name: float(value) for name, value in dict(defaults, **given).items()}
+
+
 def named(prefix, checks):
     """[(prefix + name, reason)] for the (name, reason) pairs of ``checks`` whose reason is not
     None: ``named('~', [('rate', number(rate, above=0)), ('frame_id', frame(f))])``."""

@@ -162,3 +162,19 @@ def test_every_check_answers_none_or_a_reason(value):
                   checks.base_name, checks.names):
         reason = check(value)
         assert reason is None or (isinstance(reason, str) and reason)
+
+
+def test_settings_merge_defaults_as_floats_or_say_what_is_wrong():
+    defaults = {'gain': 1.0, 'margin': 0.0}
+
+    def validate(given):
+        return checks.positive_numbers(dict(defaults, **given), or_zero=('margin',))
+
+    assert checks.settings({}, defaults, validate) == {'gain': 1.0, 'margin': 0.0}
+    out = checks.settings({'gain': 3}, defaults, validate)
+    assert out == {'gain': 3.0, 'margin': 0.0} and type(out['gain']) is float
+    with pytest.raises(ValueError, match='unknown parameters: gian, zz'):
+        checks.settings({'gian': 3, 'zz': 1}, defaults, validate)
+    with pytest.raises(ValueError) as e:
+        checks.settings({'gain': 0, 'margin': -1}, defaults, validate)
+    assert str(e.value) == 'gain must be > 0, got 0; margin must be >= 0, got -1'

@@ -23,7 +23,6 @@ active_formation (formation_stabilization/ActiveFormation, latched: remapped by 
 to the coordinator's /formation_stabilization/active_formation). Publishes goal
 (geometry_msgs/PoseStamped). Nothing else: the agent knows nobody beyond its neighbours.
 """
-import sys
 import threading
 
 import numpy as np
@@ -31,7 +30,7 @@ import rosgraph.names
 import rospy
 from geometry_msgs.msg import PoseStamped
 
-from formation_stabilization import config, distributed
+from formation_stabilization import config, distributed, node_common
 from formation_stabilization.msg import ActiveFormation
 
 
@@ -123,16 +122,10 @@ KNOWN = ('agent', 'neighbours') + tuple(distributed.DEFAULTS)
 
 def read_config():
     """The agent's private parameters, validated; logs fatal and exits 1 when refused."""
-    params = rospy.get_param('~', {})
-    for key in sorted(set(params) - set(KNOWN)):
-        rospy.logwarn('unknown parameter ~%s ignored' % key)
     ns = rospy.get_namespace().strip('/')
-    name = params.get('agent', ns.split('/')[-1] if ns else '')
-    try:
-        return distributed.agent_config(name, params)
-    except config.ConfigError as e:
-        rospy.logfatal('formation_agent refuses its configuration: %s' % e)
-        sys.exit(1)
+    default_name = ns.split('/')[-1] if ns else ''
+    return node_common.read_private_config(
+        KNOWN, lambda p: distributed.agent_config(p.get('agent', default_name), p), 'formation_agent')
 
 
 def main():

@@ -17,6 +17,7 @@ from . import algorithm
 DEFAULTS = {'h': 0.25, 'theta': 0.0, 'rate': 10.0, 'reached_tolerance': 0.1,
             'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None}
 REQUIRED = ('agents', 'adjacency', 'formations', 'formation')
+KNOWN = REQUIRED + tuple(DEFAULTS)      # every parameter the formation node reads
 
 
 class ConfigError(ValueError):

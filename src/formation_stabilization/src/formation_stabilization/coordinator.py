@@ -15,18 +15,15 @@ and the reason). Monitoring only: subscribes <agent>/robot_pose of every agent a
 time), as the central node does. Like it, it sets no parameter at run time.
 """
 import math
-import sys
 import threading
 
 import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
-from formation_stabilization import algorithm, config
+from formation_stabilization import algorithm, config, node_common
 from formation_stabilization.monitor import Monitor
 from formation_stabilization.msg import ActiveFormation, FormationStatus
-from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
-                                         SetRotationResponse)
 
 DIM = 2
 STATUS_PERIOD = 1.0   # s of ROS time between two status messages when nothing changes
@@ -49,8 +46,9 @@ class Coordinator:
         self.last_tick = None
         self.silent = []
         self._publish_active()
-        rospy.Service('~set_formation', SetFormation, self._on_set_formation)
-        rospy.Service('~set_rotation', SetRotation, self._on_set_rotation)
+        node_common.advertise_formation_services(
+            cfg, DIM, lambda: (self.name, self.z, self.theta), self._select,
+            followers=' (the agents follow %s)' % self.active_pub.resolved_name)
 
     def _publish_active(self):
         msg = ActiveFormation()
@@ -78,25 +76,6 @@ class Coordinator:
             self.monitor.select(z, theta)
             self._publish_active()
             self._publish_status(self.asked)
-
-    def _on_set_formation(self, req):
-        asked, why = config.requested_formation(self.cfg, req.name, req.positions, DIM)
-        if why is not None:
-            rospy.logwarn('set_formation refused: %s' % why)
-            return SetFormationResponse(False, why)
-        name, z = asked
-        self._select(name, z, self.theta)
-        rospy.loginfo("formation set to '%s' (the agents follow %s)" % (name, self.active_pub.resolved_name))
-        return SetFormationResponse(True, "formation '%s' active" % name)
-
-    def _on_set_rotation(self, req):
-        theta, why = config.requested_rotation(req.theta)
-        if why is not None:
-            rospy.logwarn('set_rotation refused: %s' % why)
-            return SetRotationResponse(False, why)
-        self._select(self.name, self.z, theta)
-        rospy.loginfo('formation rotated to %.4f rad (%.1f deg)' % (theta, math.degrees(theta)))
-        return SetRotationResponse(True, 'rotation %.6f rad active' % theta)
 
     def _publish_status(self, now):
         m = self.monitor
@@ -148,15 +127,9 @@ class Coordinator:
 
 
 def read_config():
-    params = rospy.get_param('~', {})
-    known = set(config.REQUIRED) | set(config.DEFAULTS)
-    for key in sorted(set(params) - known):
-        rospy.logwarn('unknown parameter ~%s ignored' % key)
-    try:
-        return config.from_params(params, dim=DIM)
-    except config.ConfigError as e:
-        rospy.logfatal('formation_coordinator refuses its configuration: %s' % e)
-        sys.exit(1)
+    """The formation node's parameters, validated as it does; fatal when refused."""
+    return node_common.read_private_config(config.KNOWN, lambda p: config.from_params(p, dim=DIM),
+                                           'formation_coordinator')
 
 
 def main():

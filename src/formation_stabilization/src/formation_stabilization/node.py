@@ -22,8 +22,6 @@ or rotation asked for, the first update with every pose, the formation reached o
 going silent or coming back), otherwise once a second of ROS time. Services ~set_formation,
 ~set_rotation. The parameters are the node's input only: it sets none at run time.
 """
-import math
-import sys
 import threading
 
 import numpy as np
@@ -33,9 +31,7 @@ from std_msgs.msg import Float64
 
 from formation_stabilization.msg import FormationStatus
 
-from formation_stabilization import algorithm, config
-from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
-                                         SetRotationResponse)
+from formation_stabilization import algorithm, config, node_common
 
 DIM = 2  # the node works in the plane; a pose's z is ignored
 HOLD = 1.0          # s under reached_tolerance for the formation to count as reached
@@ -65,8 +61,8 @@ class FormationNode:
         self.last_status = None           # ROS time of the last status message
         self.subs = [rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, i, queue_size=1)
                      for i, name in enumerate(cfg.agents)]
-        rospy.Service('~set_formation', SetFormation, self._on_set_formation)
-        rospy.Service('~set_rotation', SetRotation, self._on_set_rotation)
+        node_common.advertise_formation_services(
+            cfg, DIM, lambda: (self.formation_name, self.z, self.theta), self._change)
         self.last_tick = None
         self.last_progress = None         # ROS time of the last progress line
         self.publish_status(rospy.Time.now())
@@ -99,30 +95,12 @@ class FormationNode:
             self.positions[i] = (p.x, p.y)
             self.stamps[i] = stamp
 
-    def _on_set_formation(self, req):
-        asked, why = config.requested_formation(self.cfg, req.name, req.positions, DIM)
-        if why is not None:
-            rospy.logwarn('set_formation refused: %s' % why)
-            return SetFormationResponse(False, why)
-        name, z = asked
+    def _change(self, name, z, theta):
+        """A formation or a rotation asked for (the services): active at once, and in ~status."""
         with self.lock:
-            self._select(name, z, self.theta)
+            self._select(name, z, theta)
             self.change += 1
         self.publish_status(rospy.Time.now())
-        rospy.loginfo("formation set to '%s'" % name)
-        return SetFormationResponse(True, "formation '%s' active" % name)
-
-    def _on_set_rotation(self, req):
-        theta, why = config.requested_rotation(req.theta)
-        if why is not None:
-            rospy.logwarn('set_rotation refused: %s' % why)
-            return SetRotationResponse(False, why)
-        with self.lock:
-            self._select(self.formation_name, self.z, theta)
-            self.change += 1
-        self.publish_status(rospy.Time.now())
-        rospy.loginfo('formation rotated to %.4f rad (%.1f deg)' % (theta, math.degrees(theta)))
-        return SetRotationResponse(True, 'rotation %.6f rad active' % theta)
 
     # --- the periodic update ----------------------------------------------------------------
     def tick(self, event=None):
@@ -273,16 +251,8 @@ class FormationNode:
 
 def read_config():
     """The node's private parameters, validated; logs fatal and exits non-zero when refused."""
-    params = rospy.get_param('~', {})
-    known = set(config.REQUIRED) | set(config.DEFAULTS)
-    for key in sorted(set(params) - known):
-        rospy.logwarn('unknown parameter ~%s ignored' % key)
-    try:
-        cfg = config.from_params(params, dim=DIM)
-    except config.ConfigError as e:
-        rospy.logfatal('formation_stabilization refuses its configuration: %s' % e)
-        sys.exit(1)
-    return cfg
+    return node_common.read_private_config(config.KNOWN, lambda p: config.from_params(p, dim=DIM),
+                                           'formation_stabilization')
 
 
 def main():

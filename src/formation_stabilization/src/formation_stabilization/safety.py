@@ -34,7 +34,7 @@ import functools
 import math
 
 import numpy as np
-from formation_common.params import positive_numbers
+from formation_common.params import positive_numbers, settings
 
 from headless_turtlesim.kinematics import WORLD
 
@@ -139,14 +139,8 @@ class SafetyFilter:
     """
 
     def __init__(self, world=(0.0, 0.0, WORLD, WORLD), solver='cvxopt', **params):
-        unknown = set(params) - set(DEFAULTS)
-        if unknown:
-            raise ValueError('unknown parameters: %s' % ', '.join(sorted(unknown)))
-        problems = validate(params)
-        if problems:
-            raise ValueError('; '.join('%s %s' % p for p in problems))
-        for name, value in dict(DEFAULTS, **params).items():
-            setattr(self, name, float(value))
+        for name, value in settings(params, DEFAULTS, validate).items():
+            setattr(self, name, value)
         self.world = None if world is None else tuple(float(v) for v in world)
         self.point_distance = self.safety_distance + 2.0 * self.look_ahead + self.buffer
         # fastest a look-ahead point can move within the caps (for pruning constraints)

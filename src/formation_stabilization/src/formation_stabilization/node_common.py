@@ -1,0 +1,58 @@
+"""ROS glue shared by the formation node, the coordinator and formation_agent: reading a node's
+private configuration, and the formation services ~set_formation and ~set_rotation.
+
+What is refused and why is config's (ROS-free, unit-tested): config.from_params /
+distributed.agent_config for the parameters, config.requested_formation /
+config.requested_rotation for the requests. Here only the logging and the responses.
+"""
+import math
+import sys
+
+import rospy
+
+from formation_stabilization import config
+from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
+                                         SetRotationResponse)
+
+
+def read_private_config(known, parse, who):
+    """``parse(params)`` of the node's private parameters (a dict without '~'), after a warning
+    for each one not in ``known``; a ConfigError is fatal: logfatal naming the parameter
+    ('``who`` refuses its configuration: ~h: must be < 1, got 1.5'), exit 1."""
+    params = rospy.get_param('~', {})
+    for key in sorted(set(params) - set(known)):
+        rospy.logwarn('unknown parameter ~%s ignored' % key)
+    try:
+        return parse(params)
+    except config.ConfigError as e:
+        rospy.logfatal('%s refuses its configuration: %s' % (who, e))
+        sys.exit(1)
+
+
+def advertise_formation_services(cfg, dim, current, select, followers=''):
+    """Offers ~set_formation and ~set_rotation for a node configured with ``cfg`` (a
+    config.Config). ``current()`` gives the active (name, Z*, theta); ``select(name, z, theta)``
+    makes another one active. A refused request gets success false and the reason (a warning
+    too); ``followers`` ends the log line of an accepted formation."""
+    def on_set_formation(req):
+        asked, why = config.requested_formation(cfg, req.name, req.positions, dim)
+        if why is not None:
+            rospy.logwarn('set_formation refused: %s' % why)
+            return SetFormationResponse(False, why)
+        name, z = asked
+        select(name, z, current()[2])
+        rospy.loginfo("formation set to '%s'%s" % (name, followers))
+        return SetFormationResponse(True, "formation '%s' active" % name)
+
+    def on_set_rotation(req):
+        theta, why = config.requested_rotation(req.theta)
+        if why is not None:
+            rospy.logwarn('set_rotation refused: %s' % why)
+            return SetRotationResponse(False, why)
+        name, z, _ = current()
+        select(name, z, theta)
+        rospy.loginfo('formation rotated to %.4f rad (%.1f deg)' % (theta, math.degrees(theta)))
+        return SetRotationResponse(True, 'rotation %.6f rad active' % theta)
+
+    return (rospy.Service('~set_formation', SetFormation, on_set_formation),
+            rospy.Service('~set_rotation', SetRotation, on_set_rotation))
