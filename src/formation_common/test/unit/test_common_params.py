@@ -117,6 +117,7 @@ def test_workspace_is_a_rectangle(ws):
 
 @pytest.mark.parametrize('value, good', [('turtle0', True), ('a', True), ('A_1_b', True), ('0bad', False),
                                          ('_x', False), ('a/b', False), ('/a', False), ('a b', False),
+                                         ('turtle0\n', False),
                                          ('', False), (None, False), (3, False)])
 def test_base_name(value, good):
     assert (checks.base_name(value) is None) == good
