@@ -57,7 +57,7 @@ class AgentNode:
         p = msg.pose.position
         why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
-            rospy.logwarn_throttle(5.0, 'ignoring %s robot_pose: %s' % (who, why))
+            rospy.logwarn_throttle(5.0, 'ignoring %s robot_pose: %s' % (who, why[1]))
             return
         stamp = (msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()).to_sec()
         with self.lock:

@@ -249,13 +249,17 @@ def requested_rotation(theta):
         return None, _request(e)
 
 
+POSE_FAULTS = ('non-finite', 'workspace', 'frame')   # the kinds of pose_problem
+
+
 def pose_problem(x, y, frame, expected_frame, ws):
     """Why a robot pose (position x, y in ``frame``) is to be ignored by a node configured with
-    ``expected_frame`` and workspace ``ws`` (None: none), as a phrase; None when it is usable."""
+    ``expected_frame`` and workspace ``ws`` (None: none): (kind, phrase), the kind one of
+    POSE_FAULTS (for throttling each kind of warning on its own); None when it is usable."""
     if not (math.isfinite(x) and math.isfinite(y)):
-        return 'a non-finite position (%r, %r)' % (x, y)
+        return 'non-finite', 'a non-finite position (%r, %r)' % (x, y)
     if ws is not None and not (ws[0] <= x <= ws[2] and ws[1] <= y <= ws[3]):
-        return '(%.3f, %.3f): outside the workspace %s' % (x, y, list(ws))
+        return 'workspace', '(%.3f, %.3f): outside the workspace %s' % (x, y, list(ws))
     if frame != expected_frame:
-        return 'frame %r: expected %r' % (frame, expected_frame)
+        return 'frame', 'frame %r: expected %r' % (frame, expected_frame)
     return None

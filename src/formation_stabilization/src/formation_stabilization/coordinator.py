@@ -63,7 +63,7 @@ class Coordinator:
         p = msg.pose.position
         why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
-            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why))
+            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why[1]))
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:

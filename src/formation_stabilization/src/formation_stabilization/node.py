@@ -59,6 +59,7 @@ class FormationNode:
         self.waiting = list(cfg.agents)
         self.silent = []
         self.last_status = None           # ROS time of the last status message
+        self.pose_warnings = node_common.Throttle(5.0)
         self.subs = [rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, i, queue_size=1)
                      for i, name in enumerate(cfg.agents)]
         node_common.advertise_formation_services(
@@ -84,7 +85,8 @@ class FormationNode:
         name = self.cfg.agents[i]
         why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
-            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (name, why))
+            # each kind throttled on its own: one fault must not hide another
+            self.pose_warnings.warn(why[0], 'ignoring %s/robot_pose: %s' % (name, why[1]))
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:

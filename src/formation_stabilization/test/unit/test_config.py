@@ -1,4 +1,6 @@
 """Unit tests of configuration validation: every refusal of the contract names its parameter."""
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -68,11 +70,16 @@ def test_pose_problem():
     """The one pose check of the formation node, the coordinator and formation_agent."""
     assert config.pose_problem(1.0, 2.0, 'world', 'world', (0, 0, 11, 11)) is None
     assert config.pose_problem(11.0, 0.0, 'world', 'world', (0, 0, 11, 11)) is None   # the edge is inside
-    assert 'non-finite' in config.pose_problem(float('nan'), 2.0, 'world', 'world', None)
-    assert 'non-finite' in config.pose_problem(1.0, float('inf'), 'world', 'world', None)
-    assert 'outside' in config.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11))
-    assert 'outside' in config.pose_problem(2.0, -0.1, 'world', 'world', (0, 0, 11, 11))
-    assert config.pose_problem(1.0, 2.0, 'map', 'world', None) == "frame 'map': expected 'world'"
+    assert config.pose_problem(float('nan'), 2.0, 'world', 'world', None) == (
+        'non-finite', 'a non-finite position (nan, 2.0)')
+    assert config.pose_problem(1.0, float('inf'), 'world', 'world', None)[0] == 'non-finite'
+    assert config.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11)) == (
+        'workspace', '(12.000, 2.000): outside the workspace [0, 0, 11, 11]')
+    assert config.pose_problem(2.0, -0.1, 'world', 'world', (0, 0, 11, 11))[0] == 'workspace'
+    assert config.pose_problem(1.0, 2.0, 'map', 'world', None) == ('frame', "frame 'map': expected 'world'")
+    # every kind is one of POSE_FAULTS (the formation node throttles each on its own)
+    assert {config.pose_problem(*a)[0] for a in [(math.nan, 0, 'w', 'w', None), (5, 5, 'w', 'w', (0, 0, 1, 1)),
+                                                 (0, 0, 'm', 'w', None)]} == set(config.POSE_FAULTS)
 
 
 def test_requested_formation():
