@@ -43,6 +43,7 @@ import tf2_ros
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode, run_ticks
 from first_turn_then_move.params import check_params as controller_params
+from formation_common import params as checks
 from formation_stabilization import robot_scope
 from pose_conv.node import PoseConv
 from pose_conv.params import check_params as pose_conv_params
@@ -73,8 +74,8 @@ def read_config():
     if tick not in robot_scope.TICKS:
         problems.append('bad parameter ~tick: must be one of %s, got %r' % (', '.join(robot_scope.TICKS), tick))
     intra = rospy.get_param('~intra_process', True)
-    if not isinstance(intra, bool):
-        problems.append('bad parameter ~intra_process: must be a bool, got %r' % (intra,))
+    if checks.boolean(intra):
+        problems.append('bad parameter ~intra_process: ' + checks.boolean(intra))
     if problems:
         fatal(problems)
     per_agent, warnings = {}, []
