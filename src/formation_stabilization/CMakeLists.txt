@@ -57,7 +57,7 @@ if(CATKIN_ENABLE_TESTING)
   # rviz's markers against the formation node's state: the report's graph with safety circles,
   # and eight.yaml's digraph (arrows) without
   add_rostest(test/markers.test)
-  add_rostest(test/markers.test ARGS config:=${PROJECT_SOURCE_DIR}/config/eight.yaml safety_distance:=0)
+  add_rostest(test/markers.test ARGS config:=${PROJECT_SOURCE_DIR}/config/eight.yaml safety_distance:=0 case:=eight)
   add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
   # the safety filter (on by default): a head-on pair and an eight-turtle swap keep 0.5 m
   # between centres and reach the swapped formation; series 1 from a start that comes 0.17 m

@@ -49,3 +49,25 @@ def test_a_stale_wrapper_is_caught(tmp_path):
     assert fresh == text
     args = [(n, '9.9' if n == 'real_time_factor' else d, doc) for n, d, doc in sync_launch_args.public_args()]
     assert sync_launch_args.wrapper_text(path, text, args) != text
+
+
+def test_a_rostest_added_twice_names_its_tests_by_its_args():
+    """A .test file that CMake adds more than once (with other ARGS) runs beside its twin under
+    run_tests -j2: a fixed test-name makes both write one result file, and one of them then
+    "did not generate test results" (seen: markers.test, turtlesim_client.test)."""
+    import glob
+    import re
+    added = {}
+    for cmake in glob.glob(os.path.join(ROOT, '**', 'CMakeLists.txt'), recursive=True):
+        if '/build/' in cmake or '/devel/' in cmake:
+            continue
+        pkg = os.path.dirname(cmake)
+        for m in re.finditer(r'add_rostest(?:_gtest)?\(\s*(?:\w+\s+)?(test/[\w.${}]+\.test)', open(cmake).read()):
+            path = os.path.join(pkg, m.group(1).replace('${PROJECT_NAME}', os.path.basename(pkg)))
+            added[path] = added.get(path, 0) + 1
+    twice = [p for p, k in added.items() if k > 1]
+    assert len(twice) >= 5, twice     # e2e, robot_names, safety, live, markers, turtlesim_client
+    for path in twice:
+        for t in ET.parse(path).getroot().iter('test'):
+            assert '$(arg ' in t.get('test-name'), '%s: test-name %r is the same for every ARGS' % (
+                os.path.relpath(path, ROOT), t.get('test-name'))

@@ -42,6 +42,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64, String
 
 from first_turn_then_move.control import quaternion_yaw
+from first_turn_then_move.node import run_ticks
 from formation_common import params as checks
 from formation_stabilization import safety
 from formation_stabilization.status import configured_agents
@@ -163,6 +164,10 @@ class SafetyFilterNode:
             self.blocked = held
             self.blocked_pub.publish(String(','.join(sorted(held))))
 
+    def time_jumped(self):
+        """For run_ticks: ROS time went back (a restarted simulator); the next tick() sees it
+        and forgets every pose and command."""
+
     def stop(self):
         """One zero command to every agent we drive, at shutdown."""
         with self.lock:
@@ -199,6 +204,8 @@ def main():
     rospy.on_shutdown(node.stop)
     rospy.loginfo('safety_filter: %d agents, safety distance %.2f m (look-ahead %.2f m, walls %.2f m), %.0f Hz'
                   % (len(agents), filt.safety_distance, filt.look_ahead, filt.wall_margin, opts['rate']))
-    # reset=True: a simulator restart takes ROS time back; the timer starts afresh
-    rospy.Timer(rospy.Duration(1.0 / opts['rate']), lambda _event: node.tick(), reset=True)
+    # The simulator keeps pace with this node's cmd_vel (~pace): ticks without rospy.Rate's
+    # slips (first_turn_then_move.node.TickRate); a simulator restart takes ROS time back and
+    # the loop starts afresh.
+    threading.Thread(target=run_ticks, args=([node], opts['rate']), name='ticks', daemon=True).start()
     rospy.spin()

@@ -28,6 +28,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from std_srvs.srv import SetBool
 
 from first_turn_then_move.control import STOP, FirstTurnThenMove, quaternion_yaw
+from first_turn_then_move.node import TickRate
 from formation_stabilization import algorithm
 from formation_stabilization.msg import FormationStatus, ScenarioEvent
 from formation_stabilization.series import SERIES, drive_away_target, top_left_slot
@@ -196,7 +197,7 @@ class Scenario:
         (first_turn_then_move.control), capped at drive_speed, published at DRIVE_RATE."""
         law = FirstTurnThenMove(max_linear=self.drive_speed, goal_tolerance=0.05)
         t0 = rospy.get_time()
-        rate = rospy.Rate(DRIVE_RATE)
+        rate = TickRate(DRIVE_RATE)     # the simulator keeps pace with this driver too
         while not rospy.is_shutdown():
             if rospy.get_time() - t0 > self.step_timeout:
                 raise StepFailed('driving %s timed out' % name)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest of ~pace (pacing.test): at real_time_factor 0 with ~pace 0.05 the simulator never
 takes more than 4 steps (0.064 s) on one command of a 20 Hz driver; past a driver that goes
-silent it creeps (a step per 20 ms wall) until ~pace_timeout (3 s wall here), then runs free;
+silent it creeps (a step per 0.25 s wall) until ~pace_timeout (3 s wall here), then runs free;
 it does not wait at all for one that disconnects."""
 import threading
 import time
@@ -63,7 +63,7 @@ class Pacing(unittest.TestCase):
         # a few come two in one step (the driver's Rate catching up) and the second replaces the first
         self.assertGreater(len(seen), 80, 'too few commands reached the simulator: %s' % sorted(seen))
         # each command is applied for the steps until the next one arrives: with pacing at most
-        # LEAD (4) steps, unless the driver was more than 20 ms (wall) late, when the simulator
+        # LEAD (4) steps, unless the driver was more than 0.25 s (wall) late, when the simulator
         # creeps on a step at a time (a loaded machine); without pacing, as many steps as the
         # simulator makes in the driver's 50 ms: tens
         longer = sorted(c for c in seen.values() if c > LEAD)
@@ -79,8 +79,9 @@ class Pacing(unittest.TestCase):
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(1.0)                    # well within ~pace_timeout (3 s)
         crept = (rospy.get_time() - t0) / (time.monotonic() - t0w)
-        # one step per 20 ms of waiting: 0.8x real time at most (it ran at > 5x when free)
-        self.assertLess(crept, 1.0, 'it did not wait for the driver (%.1fx real time)' % crept)
+        # one step per 0.25 s of waiting: 0.064x real time at most (it ran at > 5x when free;
+        # with the 20 ms it had before, 0.8x)
+        self.assertLess(crept, 0.3, 'it did not wait for the driver (%.2fx real time)' % crept)
         time.sleep(TIMEOUT + 0.5)          # released: free again
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(1.0)

@@ -14,9 +14,12 @@ A controller can also wake later than that: rospy's ``Rate.sleep`` reads the tim
 for what is left of the period, once more as the start of the sleep), so when the simulator
 steps between the two reads the next tick slips by those steps, possibly past the limit. The
 simulator then waits for a command that comes only after a step it will not take. So a wait
-that lasts ``creep`` wall seconds (0.02) lets one step through and waits again: a driver that
+that lasts ``creep`` wall seconds (0.25) lets one step through and waits again: a driver that
 overslept is reached a step at a time, and a late one (a loaded machine) is run ahead of by at
-most one step per ``creep``, about real time.
+most one step per ``creep``. The workspace's drivers tick without that slip
+(first_turn_then_move.node.TickRate), so for them ``creep`` only bounds a stall; 20 ms (it was)
+let the simulator run ahead of drivers that a loaded machine made 20 ms late, which changed the
+results (the package README has the figures).
 
 A driven turtle stops being waited for (until its next command) when nothing publishes to its
 command topic any more (``connected`` says so: a controller that died or was killed), or when
@@ -41,7 +44,7 @@ class Pacer:
     blocks it until every driven turtle allows the next step.
     """
 
-    def __init__(self, pace, dt, timeout, creep=0.02, clock=time.monotonic):
+    def __init__(self, pace, dt, timeout, creep=0.25, clock=time.monotonic):
         self.lead = lead_steps(pace, dt)
         self.timeout = float(timeout)
         self.creep = creep                       # wall s before one step is let through (None: never)
