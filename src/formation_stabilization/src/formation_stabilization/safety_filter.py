@@ -25,6 +25,14 @@ Private parameters (defaults):
     ~pose_timeout     s: an agent whose pose is older gets zero velocity (1.0)
     ~blocked_after    s a robot that wants to move may be held still before it is reported (5.0)
     ~frame_id         frame of robot_pose (world)
+    ~input_wait       wall s, simulated time only: before a step, wait up to this long for each
+                      controller that kept its rate until now to send its command of this
+                      period (0.25; 0: never wait). A simulator that keeps pace with this node's
+                      cmd_vel (headless_turtlesim ~pace) then keeps pace with the controllers
+                      behind it too; without it, a controller late on a loaded machine had its
+                      last command filtered again, and real_time_factor 0 gave other results
+                      than 1x. A controller that misses the wait is not waited for again until
+                      its next command (a paused one costs one wait).
 
 Per agent (relative names): subscribes <agent>/robot_pose (geometry_msgs/PoseStamped) and
 <agent>/cmd_vel_wanted (geometry_msgs/Twist); publishes <agent>/cmd_vel (geometry_msgs/Twist).
@@ -35,6 +43,7 @@ separated, empty when none).
 import math
 import sys
 import threading
+import time
 
 import numpy as np
 import rospy
@@ -52,7 +61,7 @@ LOG_PERIOD = 5.0
 
 # command_timeout is turtlesim's own command timeout: an agent we stop driving keeps its last
 # command that long in the simulator, so it only counts as a still obstacle after it.
-NODE_DEFAULTS = dict(rate=20.0, command_timeout=1.0, pose_timeout=1.0, blocked_after=5.0)
+NODE_DEFAULTS = dict(rate=20.0, command_timeout=1.0, pose_timeout=1.0, blocked_after=5.0, input_wait=0.25)
 
 
 class SafetyFilterNode:
@@ -65,11 +74,14 @@ class SafetyFilterNode:
         self.frame_id = frame_id.lstrip('/')
         n = len(agents)
         self.lock = threading.Lock()
+        self.arrived = threading.Condition(self.lock)   # a wanted command came
+        self.waited_out = set()     # agents that missed a wait: not waited for until they send again
         self.poses = np.zeros((n, 3))
         self.pose_t = [None] * n
         self.wanted = np.zeros((n, 2))
         self.wanted_t = [None] * n
         self.last_tick = None
+        self.pace_inputs = opts['input_wait'] > 0 and not rospy.rostime.is_wallclock()
         self.monitor = safety.Blocked(n, filt.look_ahead, after=opts['blocked_after'])
         self.cmd_pubs = [rospy.Publisher('%s/cmd_vel' % a, Twist, queue_size=1) for a in agents]
         self.closest_pub = rospy.Publisher('~closest_approach', Float64, queue_size=1)
@@ -102,6 +114,24 @@ class SafetyFilterNode:
         with self.lock:
             self.wanted[i] = (v, w)
             self.wanted_t[i] = rospy.Time.now().to_sec()
+            self.waited_out.discard(i)
+            self.arrived.notify_all()
+
+    def _wait_for_inputs(self, now):
+        """Under the lock, simulated time: wait (``~input_wait`` wall s at most) until every
+        controller whose last command came within the previous period has sent this period's."""
+        period = 1.0 / self.opts['rate']
+        deadline = time.monotonic() + self.opts['input_wait']
+        while not rospy.is_shutdown():
+            behind = [i for i, t in enumerate(self.wanted_t)
+                      if t is not None and i not in self.waited_out and period < now - t <= 2 * period]
+            if not behind:
+                return
+            left = deadline - time.monotonic()
+            if left <= 0:
+                self.waited_out.update(behind)
+                return
+            self.arrived.wait(left)
 
     def tick(self):
         now = rospy.Time.now().to_sec()
@@ -111,6 +141,8 @@ class SafetyFilterNode:
                 self.pose_t = [None] * len(self.agents)
                 self.wanted_t = [None] * len(self.agents)
             self.last_tick = now
+            if self.pace_inputs:
+                self._wait_for_inputs(now)
             # an agent whose pose is old is still an obstacle where it was last seen (it gets zero
             # velocity, so it should still be there); one never seen is nowhere we know of
             seen = np.array([t is not None for t in self.pose_t])
@@ -184,7 +216,7 @@ def read_params():
     ws = rospy.get_param('~workspace', [0.0, 0.0, WORLD, WORLD])
     frame_id = rospy.get_param('~frame_id', 'world')
     problems = checks.named('~', [('agents', checks.names(agents))] + safety.validate(fparams)
-                            + checks.positive_numbers(opts)
+                            + checks.positive_numbers(opts, or_zero=('input_wait',))
                             + [('workspace', checks.workspace(ws)), ('frame_id', checks.frame(frame_id))])
     if not problems and fparams['gamma'] / opts['rate'] > 1.0:
         problems.append(('~gamma', 'gamma / rate must be <= 1 for the barrier to hold between steps, '
