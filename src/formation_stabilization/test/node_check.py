@@ -2,6 +2,7 @@
 """rostest: the formation node's goals equal equation (1), its services switch the formation and
 rotation, and bad requests are refused while it keeps running."""
 import math
+import time
 import unittest
 
 import rospy
@@ -53,6 +54,11 @@ class FormationNodeTest(unittest.TestCase):
         for i in range(len(AGENTS)):
             self.assertEqual(self.goals[i][2], 'world')
             self.assertEqual(self.goals[i][3], 1.0)
+        # published right after the goals of the same update, on a connection of its own: it may
+        # come a little after them (seen once beside a full make test)
+        deadline = time.monotonic() + 10.0
+        while not self.errors and time.monotonic() < deadline:
+            time.sleep(0.05)
         self.assertTrue(self.errors, 'no shape_error published')
 
     def test_2_set_formation_line(self):
