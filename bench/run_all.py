@@ -14,7 +14,6 @@ that none is silently left out.
 """
 import argparse
 import datetime
-import glob
 import json
 import os
 import platform
@@ -30,8 +29,17 @@ import scipy
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-# Run by hand only (README: 200 runs of each scenario take about 12 minutes alone).
-BY_HAND = {'safety.py'}
+# Run by hand only, for make bench's 15 minutes (the README gives each one's command and time):
+# safety.py (200 runs of each scenario: about 12 minutes alone), one_process.py (about 17
+# minutes; the closed-loop steps below compare one process with separate ones),
+# distributed.py (live central and distributed runs seed by seed).
+BY_HAND = {'safety.py', 'one_process.py', 'distributed.py'}
+
+
+def unplanned(steps):
+    """The benchmark scripts in bench/ that neither ``steps`` nor BY_HAND name."""
+    planned = {s for _, s, _ in steps} | {os.path.basename(__file__)} | BY_HAND
+    return sorted(f for f in os.listdir(HERE) if f.endswith('.py') and f not in planned)
 
 
 def plan(seeds):
@@ -190,8 +198,7 @@ def main():
                     help='minutes for the whole run: time-to-formation stops starting seeds to keep it')
     args = ap.parse_args()
     steps = plan(args.seeds)
-    planned = {s for _, s, _ in steps} | {os.path.basename(__file__)} | BY_HAND
-    missing = sorted(set(os.path.basename(p) for p in glob.glob(os.path.join(HERE, '*.py'))) - planned)
+    missing = unplanned(steps)
     if missing:
         sys.exit('bench/run_all.py: %s not in PLAN: add them' % ', '.join(missing))
     if args.only:
