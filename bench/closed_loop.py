@@ -61,14 +61,19 @@ def circle_config(n):
             'formation': 'circle', 'h': 0.25}
 
 
+def cpu_seconds(pid):
+    """utime + stime of process ``pid`` (s); OSError when it is gone."""
+    with open('/proc/%d/stat' % pid) as f:
+        fields = f.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK_TCK
+
+
 def proc_stats(procs):
     """(CPU seconds, sum of peak RSS in MB) of the processes still alive."""
     cpu, rss = 0.0, 0.0
     for pid, _ in alive(procs):
         try:
-            with open('/proc/%d/stat' % pid) as f:
-                fields = f.read().rsplit(')', 1)[1].split()
-            cpu += (int(fields[11]) + int(fields[12])) / CLK_TCK
+            cpu += cpu_seconds(pid)
             with open('/proc/%d/status' % pid) as f:
                 for line in f:
                     if line.startswith('VmHWM:'):
@@ -102,11 +107,9 @@ def cpu_by_node(procs):
     for pid, _ in alive(procs):
         label = node_label(pid)
         try:
-            with open('/proc/%d/stat' % pid) as f:
-                fields = f.read().rsplit(')', 1)[1].split()
-        except (OSError, IndexError):
+            out[label] = out.get(label, 0.0) + cpu_seconds(pid)
+        except (OSError, IndexError, ValueError):
             continue
-        out[label] = out.get(label, 0.0) + (int(fields[11]) + int(fields[12])) / CLK_TCK
     return out
 
 
