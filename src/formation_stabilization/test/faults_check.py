@@ -96,29 +96,49 @@ class Faults(unittest.TestCase):
     def wait_log(self, *words, timeout=15.0):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if any(all(w in m for w in words) for m in list(self.logs)):
+            if self.seen(*words):
                 return True
             time.sleep(0.05)
         return False
+
+    def seen(self, *words):
+        return any(all(w in m for w in words) for m in list(self.logs))
 
     def test_1_bad_poses_are_ignored(self):
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
         pub = self.pubs[0]
         bad = [self.pose(float('nan'), 1.0), self.pose(1.0, float('inf')), self.pose(20.0, 3.0),
                self.pose(-0.5, 3.0), self.pose(4.0, 4.0, frame='map')]
-        for _ in range(5):
+        # The node keeps only the newest robot_pose (queue_size 1): under load a bad pose can be
+        # overtaken by the next good one before its callback runs, so send them until each
+        # warning is in, rather than a fixed number of times.
+        wanted = ['non-finite', 'outside the workspace', "frame 'map'"]
+        deadline = time.monotonic() + 15.0
+        while time.monotonic() < deadline and not all(self.seen(w) for w in wanted):
             for m in bad:
                 pub.publish(m)
-            time.sleep(0.02)
+                time.sleep(0.01)
+            time.sleep(0.05)
         self.assertLess(self.wait_goals(self.expect()), 1e-9, 'a bad pose reached the goals')
-        self.assertTrue(self.wait_log('non-finite'))
-        self.assertTrue(self.wait_log('outside the workspace'))
-        self.assertTrue(self.wait_log("frame 'map'"))
+        for w in wanted:
+            self.assertTrue(self.wait_log(w), w)
 
     def test_2_stamp_going_backwards_is_taken_with_a_warning(self):
-        old = rospy.Time.now() - rospy.Duration(30.0)
-        self.pubs[1].publish(self.pose(8.5, 1.5, stamp=old))
-        self.assertTrue(self.wait_log('went backwards'))
+        # turtle1's regular poses paused while the old-stamped one goes out: with queue_size 1 a
+        # fresh pose right behind it could replace it before the node's callback ran
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+        for _ in range(3):
+            self.change(silent={'turtle1'})
+            time.sleep(0.3)                     # no regular pose of turtle1 still on its way
+            old = rospy.Time.now() - rospy.Duration(30.0)
+            self.pubs[1].publish(self.pose(8.5, 1.5, stamp=old))
+            seen = self.wait_log('went backwards', timeout=5.0)
+            with self.lock:
+                Faults.silent = set()
+            if seen:
+                break
+            time.sleep(0.5)                     # a fresh stamp in again before the next try
+        self.assertTrue(seen, 'no warning about a robot_pose stamp going backwards')
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
 
     def test_3_goals_are_clamped_into_the_workspace(self):
