@@ -68,6 +68,9 @@
   <!-- the agents come from the formation node's ~status -->
   <node pkg="formation_stabilization" type="spawn_agents" name="spawn_agents" output="screen" required="true">
     <param name="seed" value="$(arg seed)"/>
+    <!-- restarts to watch for only when roslaunch respawns: otherwise a simulator that dies ends
+         the launch, and watching costs every agent's robot_pose at full rate -->
+    <param name="watch" value="$(arg respawn)"/>
   </node>
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->

@@ -100,6 +100,10 @@ class Respawn(unittest.TestCase):
         wait_formation(self, 'square', 90.0)
         agents = rospy.get_param('/formation_stabilization/agents')
         self.assertIn('turtle1', agents)   # turtlesim's own turtle is one of them: checked too
+        # respawn:=true: spawn_agents watches every agent's robot_pose, to put it back after a restart
+        subs = dict(rosgraph.Master('/respawn_check').getSystemState()[1])
+        self.assertEqual([a for a in agents if '/spawn_agents' not in subs.get('/%s/robot_pose' % a, [])], [],
+                         'spawn_agents does not watch these robot_pose')
         poses = Poses(agents)
         for node in VICTIMS:
             if node == SIMULATOR:

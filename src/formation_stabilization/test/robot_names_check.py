@@ -99,6 +99,11 @@ class RobotNames(unittest.TestCase):
         tf_pubs = [nodes for name, nodes in self.master.getSystemState()[0] if name == '/tf']
         tf_expected = {'/robot_nodes'} if self.one_process else {'/%s/pose_conv' % a for a in AGENTS}
         self.assertTrue(tf_pubs and tf_expected <= set(tf_pubs[0]), 'every pose_conv publishes /tf')
+        # without respawn:=true, spawn_agents does not watch for a simulator restart, so it takes
+        # no robot_pose (every agent's at full rate, otherwise)
+        watched = sorted(name for name, nodes in self.master.getSystemState()[1]
+                         if name.endswith('/robot_pose') and '/spawn_agents' in nodes)
+        self.assertEqual(watched, [], 'spawn_agents subscribes to robot_pose without respawn')
         for a in AGENTS:   # the parameters agent.launch sets, where both kinds read them
             self.assertAlmostEqual(rospy.get_param('/%s/first_turn_then_move/workspace' % a)[2], WORLD, places=5)
 

@@ -3,7 +3,7 @@ and puts them back if the simulator restarts.
 
 It works with any turtlesim-compatible simulator (headless_turtlesim or the real turtlesim): it
 moves turtlesim's default ``turtle1`` where agent turtle1 belongs (or removes it when no agent
-has that name) and calls ``spawn`` for every other agent. It then watches the
+has that name) and calls ``spawn`` for every other agent. With ``~watch`` it then watches the
 agents' robot_pose (pose_conv's output, not the simulator's own pose topic: under simulated time
 the simulator publishes every step synchronously, and each subscriber of its pose topics slows
 every step): when one agent's has not arrived for ``~restart_after`` wall seconds while the simulator
@@ -20,6 +20,11 @@ Private parameters:
     ~min_separation  float, minimum distance between two spawned turtles, m (1.0)
     ~service_timeout float, wall seconds to wait for the simulator's services and the formation
                      node's status (30.0)
+    ~watch           bool, after spawning, watch for a simulator restart (true). It takes every
+                     agent's robot_pose at full rate (to know where each was): formation.launch
+                     sets it only with respawn:=true, as without respawn a simulator that dies
+                     stops the whole launch, and at 50 turtles those subscriptions cost 14 % of
+                     the CPU of a simulated step
     ~restart_after   float, wall seconds without any agent's pose that mean a restart (2.0)
     ~wait_for_nodes  float, wall seconds to wait, before spawning, until every agent's pose has a
                      subscriber and its cmd_vel a publisher (its pose_conv and controller are
@@ -35,6 +40,7 @@ from turtlesim.msg import Pose
 from turtlesim.srv import Kill, SetPen, Spawn, TeleportAbsolute
 
 from first_turn_then_move.control import quaternion_yaw
+from formation_common import params
 from formation_stabilization.placement import spawn_poses
 from formation_stabilization.status import configured_agents
 from headless_turtlesim.kinematics import CENTER
@@ -56,7 +62,7 @@ def fatal(msg):
 
 
 class Spawner:
-    def __init__(self, agents, poses, timeout):
+    def __init__(self, agents, poses, timeout, watch=True):
         self.agents = agents
         self.last = dict(zip(agents, poses))     # name -> (x, y, theta), updated from poses
         self.seen = dict.fromkeys(agents, time.monotonic())   # wall time of each agent's last pose
@@ -64,8 +70,9 @@ class Spawner:
         self.timeout = timeout
         self.tracking = False   # poses count only once our agents are in (not turtlesim's default turtle1)
         self.displaced = False  # agent turtle1 reported turtlesim's default pose: a new simulator's own
-        for name in agents:
-            rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, name, queue_size=1)
+        if watch:
+            for name in agents:
+                rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, name, queue_size=1)
 
     def _on_pose(self, stamped, name):
         if not self.tracking:
@@ -192,7 +199,7 @@ def wait_for_nodes(agents, timeout):
 
 
 def main():
-    """Spawns the agents, then watches for a simulator restart until shutdown."""
+    """Spawns the agents, then (~watch) watches for a simulator restart until shutdown."""
     rospy.init_node('spawn_agents')
     agents = configured_agents(float(rospy.get_param('~service_timeout', 30.0)))
     if not isinstance(agents, list) or not agents or not all(isinstance(a, str) for a in agents):
@@ -202,7 +209,14 @@ def main():
         fatal('~seed must be an integer, got %r' % (seed,))
     poses = spawn_poses(len(agents), seed, margin=float(rospy.get_param('~margin', 1.0)),
                         min_separation=float(rospy.get_param('~min_separation', 1.0)))
-    sp = Spawner(agents, poses, float(rospy.get_param('~service_timeout', 30.0)))
+    watch = rospy.get_param('~watch', True)
+    why = params.boolean(watch)
+    if why:
+        fatal('~watch %s' % why)
+    sp = Spawner(agents, poses, float(rospy.get_param('~service_timeout', 30.0)), watch)
     wait_for_nodes(agents, float(rospy.get_param('~wait_for_nodes', 30.0)))
     sp.spawn(agents, strict=True)
-    sp.watch(float(rospy.get_param('~restart_after', 2.0)))
+    if watch:
+        sp.watch(float(rospy.get_param('~restart_after', 2.0)))
+    else:
+        rospy.spin()   # alive until shutdown: the node is required, its exit would end the launch
