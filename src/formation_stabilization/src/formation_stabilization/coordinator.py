@@ -14,7 +14,6 @@ and the reason). Monitoring only: subscribes <agent>/robot_pose of every agent a
 (formation_stabilization/FormationStatus, latched; on every change and once a second of ROS
 time), as the central node does. Like it, it sets no parameter at run time.
 """
-import math
 import threading
 
 import rospy
@@ -79,19 +78,11 @@ class Coordinator:
 
     def _publish_status(self, now):
         m = self.monitor
-        msg = FormationStatus()
-        msg.header.stamp = now
-        msg.header.frame_id = self.cfg.frame_id
-        msg.formation, msg.theta, msg.change = self.name, self.theta, m.change
-        msg.positions = [float(v) for v in self.z.reshape(-1)]
-        msg.agents = list(self.cfg.agents)
-        msg.shape_error = m.error if m.started is not None else math.nan
-        msg.started = rospy.Time.from_sec(m.started) if m.started is not None else rospy.Time()
-        msg.reached = m.reached
-        msg.reached_at = rospy.Time.from_sec(m.reached_at) if m.reached_at is not None else rospy.Time()
-        msg.reached_in = m.reached_at - m.started if m.reached else math.nan
-        msg.waiting = m.waiting()
-        msg.silent = m.silent(now.to_sec())
+        msg = node_common.status_message(
+            now, self.cfg.frame_id, self.name, self.theta, self.z, self.cfg.agents, m.error,
+            rospy.Time.from_sec(m.started) if m.started is not None else None,
+            rospy.Time.from_sec(m.reached_at) if m.reached else None, m.change,
+            m.waiting(), m.silent(now.to_sec()))
         self.status_pub.publish(msg)
         self.last_status = now
 
@@ -140,12 +131,4 @@ def main():
                   "formation_agent (contraction %.3f per step at h=%g when they update together)"
                   % (cfg.n, cfg.formation, cfg.theta, algorithm.contraction(cfg.adjacency, cfg.h), cfg.h))
     node = Coordinator(cfg)
-    rate = rospy.Rate(cfg.rate)
-    while not rospy.is_shutdown():
-        node.tick()
-        try:
-            rate.sleep()
-        except rospy.ROSTimeMovedBackwardsException:
-            continue
-        except rospy.ROSInterruptException:
-            break
+    node_common.spin_ticks(node.tick, cfg.rate)

@@ -39,7 +39,7 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from first_turn_then_move.control import quaternion_yaw
-from formation_stabilization import config, markers
+from formation_stabilization import config, markers, node_common
 from formation_stabilization.msg import FormationStatus
 from headless_turtlesim.kinematics import WORLD
 
@@ -239,12 +239,4 @@ def main():
                   % (cfg.n, len(node.edges), 'safety circles %.2f m' % (opts['safety_distance'] / 2)
                      if opts['safety_distance'] > 0 else 'no safety circles', node.pub.resolved_name,
                      opts['rate']))
-    rate = rospy.Rate(opts['rate'])
-    while not rospy.is_shutdown():
-        node.tick()
-        try:
-            rate.sleep()
-        except rospy.ROSTimeMovedBackwardsException:
-            continue
-        except rospy.ROSInterruptException:
-            break
+    node_common.spin_ticks(node.tick, opts['rate'])

@@ -228,25 +228,10 @@ class FormationNode:
     def publish_status(self, now):
         """The latched ~status: the node's state as a message (see FormationStatus.msg)."""
         with self.lock:
-            st = FormationStatus()
-            st.header.stamp = now
-            st.header.frame_id = self.cfg.frame_id
-            st.formation = self.formation_name
-            st.theta = self.theta
-            st.positions = [float(v) for v in np.asarray(self.z, float).ravel()]
-            st.agents = list(self.cfg.agents)
-            st.shape_error = self.error if self.started is not None else float('nan')
-            if self.started is not None:
-                st.started = self.started
-            st.reached = self.reached
-            if self.reached:
-                st.reached_at = self.below_since
-                st.reached_in = (self.below_since - self.started).to_sec()
-            else:
-                st.reached_in = float('nan')
-            st.change = self.change
-            st.waiting = list(self.waiting)
-            st.silent = list(self.silent)
+            st = node_common.status_message(
+                now, self.cfg.frame_id, self.formation_name, self.theta, self.z, self.cfg.agents,
+                self.error, self.started, self.below_since if self.reached else None, self.change,
+                self.waiting, self.silent)
             self.last_status = now
         self.status_pub.publish(st)
 

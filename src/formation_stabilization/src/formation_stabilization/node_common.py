@@ -1,5 +1,6 @@
 """ROS glue shared by the formation node, the coordinator and formation_agent: reading a node's
-private configuration, and the formation services ~set_formation and ~set_rotation.
+private configuration, the formation services ~set_formation and ~set_rotation, the ~status
+message of the two nodes that publish one, and the periodic loop of the nodes that tick.
 
 What is refused and why is config's (ROS-free, unit-tested): config.from_params /
 distributed.agent_config for the parameters, config.requested_formation /
@@ -8,9 +9,12 @@ config.requested_rotation for the requests. Here only the logging and the respon
 import math
 import sys
 
+import numpy as np
 import rospy
 
+from first_turn_then_move.node import TickRate
 from formation_stabilization import config
+from formation_stabilization.msg import FormationStatus
 from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
                                          SetRotationResponse)
 
@@ -73,3 +77,43 @@ def advertise_formation_services(cfg, dim, current, select, followers=''):
 
     return (rospy.Service('~set_formation', SetFormation, on_set_formation),
             rospy.Service('~set_rotation', SetRotation, on_set_rotation))
+
+
+def status_message(now, frame_id, formation, theta, z, agents, error, started, reached_at, change,
+                   waiting, silent):
+    """The ~status of the formation node and of the coordinator (see FormationStatus.msg).
+    ``started`` and ``reached_at`` are rospy.Time, or None for not yet: reached is reached_at
+    given, and the shape error is NaN until started."""
+    st = FormationStatus()
+    st.header.stamp = now
+    st.header.frame_id = frame_id
+    st.formation, st.theta, st.change = formation, theta, change
+    st.positions = [float(v) for v in np.asarray(z, float).ravel()]
+    st.agents = list(agents)
+    st.shape_error = error if started is not None else math.nan
+    if started is not None:
+        st.started = started
+    st.reached = reached_at is not None
+    if st.reached:
+        st.reached_at = reached_at
+        st.reached_in = (reached_at - started).to_sec()
+    else:
+        st.reached_in = math.nan
+    st.waiting = list(waiting)
+    st.silent = list(silent)
+    return st
+
+
+def spin_ticks(tick, hz):
+    """Calls ``tick()`` at ``hz`` of ROS time until shutdown, on first_turn_then_move's
+    TickRate (rospy.Rate on wall time; no slip under simulated time). A jump of ROS time
+    backwards is left to tick(), which sees the earlier time."""
+    rate = TickRate(hz)
+    while not rospy.is_shutdown():
+        tick()
+        try:
+            rate.sleep()
+        except rospy.ROSTimeMovedBackwardsException:
+            continue
+        except rospy.ROSInterruptException:
+            break
