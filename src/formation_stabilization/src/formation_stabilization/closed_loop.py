@@ -89,7 +89,7 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
                                for i, c in enumerate(ctrls)])
             cmd = wanted
             if safety is not None:
-                res = safety.filter(p, wanted)
+                res = safety.filter(p, wanted, now=t)
                 cmd = res.cmd
                 stopped += bool(res.stopped)
                 blocked.extend((round(t, 3), k) for k in monitor.update(t, p, wanted, cmd))

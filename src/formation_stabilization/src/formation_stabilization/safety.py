@@ -27,8 +27,13 @@ close to a neighbour (within ``bias_range`` of Ds) and moving toward it has a pa
 approach speed turned to its right (``bias``), so both swerve to their own right and pass;
 a group swapping places forms a roundabout. A robot turning in place while it faces a
 neighbour is biased the same way (see ``biased``). The rule is deterministic and only acts near
-neighbours. ``Blocked`` reports a robot the filter has held still for long although it wanted
-to move.
+neighbours. It leaves equilibria of its own: a turn-first robot close to a neighbour, its goal
+heading inside the barrier, turns until the bias cancels its turn, and the pair holds still
+for ever (found live under load, and in the model from starts with a pair 0.6-0.9 m apart).
+So, given the time (``filter(..., now=)``), a robot held still for ``escape_after`` s while it
+wants to move backs away from its nearest neighbour for ``escape_time`` s (the QP keeps that
+safe too), and its controller has it again from further away. ``Blocked`` reports a robot the
+filter has held still for long although it wanted to move.
 """
 import functools
 import math
@@ -50,10 +55,16 @@ DEFAULTS = dict(
     max_angular=1.5,       # rad/s, idem
     bias=3.0,              # right turn per unit approach speed near a neighbour (0 = none)
     bias_range=0.3,        # m beyond Ds where the right bias starts
+    escape_after=1.0,      # s a robot is held still while it wants to move before it backs away (0 = never)
+    escape_time=1.0,       # s it then moves away from its nearest neighbour instead
 )
 
+# m beyond the bias range at which an escape ends before its time: far enough for the robot
+# to turn freely on the spot when its controller has it again
+ESCAPE_CLEAR = 0.3
+
 # the parameters that may be 0 (every other one must be > 0)
-MAY_BE_ZERO = ('buffer', 'wall_margin', 'bias', 'bias_range')
+MAY_BE_ZERO = ('buffer', 'wall_margin', 'bias', 'bias_range', 'escape_after')
 
 
 def validate(params):
@@ -94,10 +105,12 @@ def to_unicycle(theta, u, l):
 class Result:
     """What one filter step did: ``cmd`` (n, 2) filtered (v, w); ``acted`` (n,) bool, the command
     differs from the wanted one; ``stopped`` indices stopped because their QP was infeasible;
-    ``solved`` whether a QP was needed at all (False: every wanted velocity was already safe)."""
+    ``solved`` whether a QP was needed at all (False: every wanted velocity was already safe);
+    ``escaping`` indices backing away from a neighbour after being held (see the module doc)."""
 
-    def __init__(self, cmd, acted, stopped, solved):
+    def __init__(self, cmd, acted, stopped, solved, escaping=()):
         self.cmd, self.acted, self.stopped, self.solved = cmd, acted, stopped, solved
+        self.escaping = list(escaping)
 
 
 def _solve_qp_cvxopt(p, q, g, h):
@@ -149,6 +162,10 @@ class SafetyFilter:
         self.separation_speed = 0.5 * min(self.max_linear, self.max_angular * self.look_ahead)
         self.solve_qp = SOLVERS[solver]
         self.qps = 0   # QPs solved so far (for the benchmark's cost figures)
+        # deadlock escape (filter(..., now=)): robot key -> time it has been held since / its
+        # escape ends; held as Blocked counts it (point speed under a tenth of the wanted one)
+        self.held_since, self.escape_until = {}, {}
+        self.escape_clear = ESCAPE_CLEAR
 
     # --- the pieces ----------------------------------------------------------------------------
     def pair_barriers(self, points):
@@ -249,31 +266,36 @@ class SafetyFilter:
         return np.array(rows).reshape(-1, m), np.array(rhs)
 
     # --- one step ------------------------------------------------------------------------------
-    def filter(self, poses, wanted, active=None):
+    def filter(self, poses, wanted, active=None, now=None, ids=None):
         """Filter wanted (v, w) (n, 2) of robots at poses (n, 3); returns a Result.
 
         ``active`` (n,) bool: robots whose command is ours to change; the others (no fresh
         wanted command: a paused controller, a person driving) are taken to stand still and
-        every constraint with them is the active robot's alone.
+        every constraint with them is the active robot's alone. ``now`` (s, any clock) turns
+        on the deadlock escape, which keeps state per robot between calls under ``ids`` (n
+        hashable keys, default 0..n-1: give names when the robots passed can change).
         """
         poses = np.asarray(poses, float).reshape(-1, 3)
         wanted = np.asarray(wanted, float).reshape(-1, 2)
         n = len(poses)
         active = np.ones(n, bool) if active is None else np.asarray(active, bool)
+        ids = list(range(n)) if ids is None else list(ids)
         theta = poses[:, 2]
         points = look_ahead_points(poses, self.look_ahead)
-        u_hat = to_point_velocity(theta, wanted[:, 0], wanted[:, 1], self.look_ahead)
-        u_hat[~active] = 0.0
+        u_want = to_point_velocity(theta, wanted[:, 0], wanted[:, 1], self.look_ahead)
+        u_want[~active] = 0.0
+        u_hat = u_want.copy()
+        escaping = self._escapes(points, u_hat, active, now, ids)
         pairs, hp = self.pair_barriers(points)
         widx, wn, hw = self.wall_barriers(points)
-        u_nom = self.biased(points, u_hat, pairs, hp, theta, wanted[:, 0])
+        u_nom = self.biased(points, u_hat, pairs, hp, theta, np.where(escaping, 1.0, wanted[:, 0]))
         u_nom[~active] = 0.0
         fixed_u = np.zeros((n, 2))
         free = list(np.flatnonzero(active))
         stopped = []
         solved = False
         u = np.zeros((n, 2))
-        if self._safe(points, u_hat, pairs, hp, widx, wn, hw) and np.array_equal(u_nom, u_hat):
+        if not escaping.any() and self._safe(points, u_hat, pairs, hp, widx, wn, hw) and np.array_equal(u_nom, u_hat):
             u = u_hat
         else:
             solved = True
@@ -297,7 +319,47 @@ class SafetyFilter:
         cmd[~active] = wanted[~active]
         cmd[stopped] = 0.0
         acted = np.abs(cmd - wanted).max(axis=1) > 1e-6
-        return Result(cmd, acted, sorted(int(k) for k in stopped), solved)
+        if now is not None:
+            self._note_held(u_want, u, active, escaping, now, ids)
+        return Result(cmd, acted, sorted(int(k) for k in stopped), solved, np.flatnonzero(escaping))
+
+    # --- the deadlock escape -------------------------------------------------------------------
+    def _escapes(self, points, u_hat, active, now, ids):
+        """Robots escaping now get, in ``u_hat``, a point velocity straight away from their nearest
+        neighbour's point at max_linear / 2; an escape ends at its time or once no neighbour is
+        within the bias range. (n,) bool of the robots escaping."""
+        escaping = np.zeros(len(points), bool)
+        if now is None or self.escape_after <= 0 or len(points) < 2:
+            return escaping
+        for k, key in enumerate(ids):
+            until = self.escape_until.get(key, -math.inf)
+            if not active[k] or until <= now or until - now > self.escape_time:   # (> : time went back)
+                self.escape_until.pop(key, None)
+                continue
+            d = points[k] - points
+            r = np.hypot(d[:, 0], d[:, 1])
+            r[k] = math.inf
+            j = int(np.argmin(r))
+            if r[j] >= self.point_distance + self.bias_range + self.escape_clear or r[j] < 1e-9:
+                del self.escape_until[key]            # clear of every neighbour: done
+                continue
+            u_hat[k] = 0.5 * self.max_linear * d[j] / r[j]
+            escaping[k] = True
+        return escaping
+
+    def _note_held(self, u_want, u, active, escaping, now, ids):
+        """Starts the escape of every robot held still for escape_after s while it wants to move."""
+        want, got = np.hypot(*u_want.T), np.hypot(*u.T)
+        for k, key in enumerate(ids):
+            if active[k] and not escaping[k] and want[k] > 0.02 and got[k] < 0.1 * want[k]:
+                since = self.held_since.setdefault(key, now)
+                if since > now:                       # time went back
+                    since = self.held_since[key] = now
+                if self.escape_after > 0 and now - since >= self.escape_after:
+                    self.escape_until[key] = now + self.escape_time
+                    del self.held_since[key]
+            else:
+                self.held_since.pop(key, None)
 
     def _safe(self, points, u, pairs, hp, widx, wn, hw):
         """True when velocities u already keep every barrier condition and cap."""

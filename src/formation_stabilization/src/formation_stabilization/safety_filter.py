@@ -17,6 +17,9 @@ Private parameters (defaults):
     ~max_linear       m/s, ~max_angular rad/s: caps of the filtered command (0.5, 1.5: the controller's)
     ~bias             right swerve per unit approach speed near a neighbour, breaks deadlocks (3.0)
     ~bias_range       m beyond the barrier distance where the swerve starts (0.3)
+    ~escape_after     s a robot that wants to move may be held still before it backs away from
+                      its nearest neighbour (1.0; 0: never): the swerve's own deadlocks
+    ~escape_time      s it backs away, the barriers kept (1.0)
     ~workspace        [xmin, ymin, xmax, ymax] of the walls (turtlesim's world)
     ~rate             filter steps per second, ROS time (20.0)
     ~command_timeout  s: an agent whose wanted command is older is not ours (1.0): nothing is
@@ -151,7 +154,8 @@ class SafetyFilterNode:
             poses, wanted = self.poses[seen].copy(), self.wanted[seen].copy()
         out = np.zeros((len(self.agents), 2))
         if seen.any():
-            res = self.filt.filter(poses, wanted, (active & fresh)[seen])
+            res = self.filt.filter(poses, wanted, (active & fresh)[seen], now=now,
+                                   ids=[self.agents[i] for i in np.flatnonzero(seen)])
             out[seen] = res.cmd
             out[~fresh] = 0.0
             self._report(now, np.flatnonzero(seen), poses, np.where((active & fresh)[seen, None], wanted, 0.0), res)
@@ -182,6 +186,10 @@ class SafetyFilterNode:
             rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: changed the commands of %s (closest '
                                    'approach %.2f m, %s-%s)' % (', '.join(names), d, self.agents[idx[a]],
                                                                  self.agents[idx[b]]))
+        if res.escaping:
+            rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: %s held still for %.1f s: backing away from '
+                                   'the nearest neighbour' % (', '.join(self.agents[idx[k]] for k in res.escaping),
+                                                              self.filt.escape_after))
         if res.stopped:
             rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no safe command for %s (already closer '
                                    'than allowed): stopped' % ', '.join(self.agents[idx[k]] for k in res.stopped))

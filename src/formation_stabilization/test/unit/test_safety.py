@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 from hypothesis import assume, given, settings, strategies as st
 
 from first_turn_then_move.simulate import unicycle_step
@@ -259,3 +260,63 @@ def test_turn_first_livelock_is_broken():
                         safety=SafetyFilter(), step_timeout=60.0)
     assert r['reached'], r
     assert r['closest'] >= DEFAULTS['safety_distance']
+
+
+# Starts with one pair 0.6-0.9 m apart (turtle2, turtle3), the report's graph, to the line:
+# without the escape each of these froze with that pair 0.61 m apart, both turning in place
+# toward a heading inside the barrier until the right bias cancelled the turn (series 3 seed 3
+# did the same live, under load, after a 2 s pose stall).
+HELD_STARTS = {
+    3: [[2.185, 2.253, 1.474], [3.394, 4.965, -2.427], [7.91, 5.332, -0.683], [8.534, 5.711, 0.105]],
+    9: [[8.462, 7.229, -2.975], [3.795, 8.823, -0.394], [6.325, 8.383, -0.095], [6.033, 8.909, -2.732]],
+    42: [[7.692, 2.253, -2.337], [5.011, 9.305, -0.312], [8.369, 7.589, -0.812], [8.019, 8.301, 2.681]],
+}
+
+
+def _to_the_line(start, **params):
+    from formation_stabilization import closed_loop
+    a = (np.ones((4, 4)) - np.eye(4)) / 3
+    line = [[0, 0], [1, 1], [2, 2], [3, 3]]
+    return closed_loop.run(np.array(start), a, [(line, 0.0)], safety=SafetyFilter(**params), step_timeout=60.0)
+
+
+@pytest.mark.parametrize('seed', sorted(HELD_STARTS))
+def test_held_pair_backs_away_and_the_line_is_reached(seed):
+    r = _to_the_line(HELD_STARTS[seed])
+    assert r['reached'], r
+    assert r['closest'] >= DEFAULTS['safety_distance'], r
+    assert r['blocked'] == [], r                  # nobody held still for 5 s
+
+
+def test_without_the_escape_the_pair_stays_held():
+    r = _to_the_line(HELD_STARTS[3], escape_after=0.0)
+    assert not r['reached']
+    assert {k for _, k in r['blocked']} == {2, 3}, r
+
+
+def test_escape_moves_a_held_robot_away_and_ends():
+    f = SafetyFilter()
+    # two robots head-on at the barrier, both wanting to drive into each other
+    poses = np.array([[5.0, 5.5, 0.0], [5.0 + f.point_distance + 2 * f.look_ahead - 0.01, 5.5, math.pi]])
+    wanted = np.array([[0.3, 0.0], [0.3, 0.0]])
+    f.bias = 0.0                                   # no swerve: held for sure
+    t, res = 0.0, None
+    while t < f.escape_after + 0.2:
+        res = f.filter(poses, wanted, now=t)
+        t += 0.05
+    assert res.escaping == [0, 1]
+    assert (res.cmd[:, 0] < -0.05).all(), res.cmd   # each backs away (facing its neighbour)
+    # far apart: the escape ends at once and the wanted commands pass again
+    res = f.filter(np.array([[2.0, 5.5, 0.0], [9.0, 5.5, math.pi]]), wanted, now=t)
+    assert res.escaping == [] and np.allclose(res.cmd, wanted)
+
+
+def test_escape_is_not_stretched_by_time_going_back():
+    f = SafetyFilter(bias=0.0)
+    poses = np.array([[5.0, 5.5, 0.0], [5.0 + f.point_distance + 2 * f.look_ahead - 0.01, 5.5, math.pi]])
+    wanted = np.array([[0.3, 0.0], [0.3, 0.0]])
+    for k in range(40):
+        res = f.filter(poses, wanted, now=100.0 + 0.05 * k)
+    assert res.escaping
+    res = f.filter(poses, wanted, now=1.0)          # a restarted simulator: ROS time back to 1 s
+    assert res.escaping == []
