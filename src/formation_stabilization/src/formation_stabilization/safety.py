@@ -63,6 +63,17 @@ DEFAULTS = dict(
 # to turn freely on the spot when its controller has it again
 ESCAPE_CLEAR = 0.3
 
+# "held still": the filter lets a robot's point move at less than HELD_FRACTION of the speed its
+# controller wants, and that wanted speed is over HELD_MIN_SPEED m/s (Blocked and the escape)
+HELD_MIN_SPEED = 0.02
+HELD_FRACTION = 0.1
+
+
+def held_still(wanted_speed, speed, min_speed=HELD_MIN_SPEED, fraction=HELD_FRACTION):
+    """(n,) bool: robots held still, from their wanted and filtered point speeds (n,)."""
+    wanted_speed, speed = np.asarray(wanted_speed, float), np.asarray(speed, float)
+    return (wanted_speed > min_speed) & (speed < fraction * wanted_speed)
+
 # the parameters that may be 0 (every other one must be > 0)
 MAY_BE_ZERO = ('buffer', 'wall_margin', 'bias', 'bias_range', 'escape_after')
 
@@ -163,9 +174,8 @@ class SafetyFilter:
         self.solve_qp = SOLVERS[solver]
         self.qps = 0   # QPs solved so far (for the benchmark's cost figures)
         # deadlock escape (filter(..., now=)): robot key -> time it has been held since / its
-        # escape ends; held as Blocked counts it (point speed under a tenth of the wanted one)
+        # escape ends
         self.held_since, self.escape_until = {}, {}
-        self.escape_clear = ESCAPE_CLEAR
 
     # --- the pieces ----------------------------------------------------------------------------
     def pair_barriers(self, points):
@@ -327,7 +337,7 @@ class SafetyFilter:
     def _escapes(self, points, u_hat, active, now, ids):
         """Robots escaping now get, in ``u_hat``, a point velocity straight away from their nearest
         neighbour's point at max_linear / 2; an escape ends at its time or once no neighbour is
-        within the bias range. (n,) bool of the robots escaping."""
+        within the bias range plus ESCAPE_CLEAR. (n,) bool of the robots escaping."""
         escaping = np.zeros(len(points), bool)
         if now is None or self.escape_after <= 0 or len(points) < 2:
             return escaping
@@ -340,7 +350,7 @@ class SafetyFilter:
             r = np.hypot(d[:, 0], d[:, 1])
             r[k] = math.inf
             j = int(np.argmin(r))
-            if r[j] >= self.point_distance + self.bias_range + self.escape_clear or r[j] < 1e-9:
+            if r[j] >= self.point_distance + self.bias_range + ESCAPE_CLEAR or r[j] < 1e-9:
                 del self.escape_until[key]            # clear of every neighbour: done
                 continue
             u_hat[k] = 0.5 * self.max_linear * d[j] / r[j]
@@ -349,9 +359,9 @@ class SafetyFilter:
 
     def _note_held(self, u_want, u, active, escaping, now, ids):
         """Starts the escape of every robot held still for escape_after s while it wants to move."""
-        want, got = np.hypot(*u_want.T), np.hypot(*u.T)
+        held = held_still(np.hypot(*u_want.T), np.hypot(*u.T)) & active & ~escaping
         for k, key in enumerate(ids):
-            if active[k] and not escaping[k] and want[k] > 0.02 and got[k] < 0.1 * want[k]:
+            if held[k]:
                 since = self.held_since.setdefault(key, now)
                 if since > now:                       # time went back
                     since = self.held_since[key] = now
@@ -404,7 +414,8 @@ class Blocked:
     least ``after`` seconds (each reported once per hold) and ``held_for`` how long each has been.
     """
 
-    def __init__(self, n, look_ahead=DEFAULTS['look_ahead'], after=5.0, min_speed=0.02, fraction=0.1):
+    def __init__(self, n, look_ahead=DEFAULTS['look_ahead'], after=5.0, min_speed=HELD_MIN_SPEED,
+                 fraction=HELD_FRACTION):
         self.l, self.after, self.min_speed, self.fraction = look_ahead, after, min_speed, fraction
         self.since = [None] * n
         self.reported = [False] * n
@@ -413,10 +424,10 @@ class Blocked:
         poses = np.asarray(poses, float).reshape(-1, 3)
         uw = to_point_velocity(poses[:, 2], *np.asarray(wanted, float).reshape(-1, 2).T, self.l)
         uc = to_point_velocity(poses[:, 2], *np.asarray(cmd, float).reshape(-1, 2).T, self.l)
-        sw, sc = np.hypot(*uw.T), np.hypot(*uc.T)
+        held = held_still(np.hypot(*uw.T), np.hypot(*uc.T), self.min_speed, self.fraction)
         new = []
         for k in range(len(poses)):
-            if sw[k] > self.min_speed and sc[k] < self.fraction * sw[k]:
+            if held[k]:
                 if self.since[k] is None:
                     self.since[k] = t
                 if not self.reported[k] and t - self.since[k] >= self.after:
