@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Benchmark (by hand): the safety filter from starts with one pair already close, in the ROS-free
-model of the whole loop (formation_stabilization.closed_loop), to the report's line.
+model of the whole loop (formation_testbed.closed_loop), to the report's line.
 
 Run after `make build` and sourcing devel/setup.bash:
     /usr/bin/python3 bench/close_starts.py [--seeds 200] [--escape-after 1.0]
@@ -15,8 +15,9 @@ import argparse
 
 import numpy as np
 
-from formation_stabilization import closed_loop
-from formation_stabilization.safety import DEFAULTS, SafetyFilter
+from formation_testbed import closed_loop
+from formation_safety import DEFAULTS, SafetyFilter
+from formation_testbed.closed_loop import ARENA
 
 A = (np.ones((4, 4)) - np.eye(4)) / 3
 LINE = np.array([[0, 0], [1, 1], [2, 2], [3, 3]], float)
@@ -42,7 +43,7 @@ def main():
     frozen, held, close, took = [], [], [], []
     for seed in range(args.seeds):
         r = closed_loop.run(close_start(np.random.default_rng(seed)), A, [(LINE, 0.0)],
-                            safety=SafetyFilter(escape_after=args.escape_after), step_timeout=60.0)
+                            safety=SafetyFilter(ARENA, escape_after=args.escape_after), step_timeout=60.0)
         if not r['reached']:
             frozen.append(seed)
         else:

@@ -43,8 +43,8 @@ import numpy as np
 import yaml
 
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
-from formation_stabilization.placement import spawn_poses
-from formation_stabilization.roslaunch_process import (alive, free_port, launch_processes, stop_roslaunch,
+from formation_testbed.placement import spawn_poses
+from formation_testbed.roslaunch_process import (alive, free_port, launch_processes, stop_roslaunch,
                                                       wait_for_launch)
 
 RADIUS = 3.0
@@ -167,7 +167,7 @@ def one_run(n, seed, extra, wall_limit):
         for a in sampled:
             rospy.Subscriber('/%s/robot_pose' % a, PoseStamped, on_pose, a, queue_size=None)
             rospy.Subscriber('/%s/cmd_vel' % a, Twist, on_cmd, a, queue_size=None)
-        from formation_stabilization.status import StatusWatcher, started
+        from formation_common.status import StatusWatcher, started
         watcher = StatusWatcher(fs + '/status')
         if watcher.wait(started, wall_timeout=max(0.0, deadline - time.monotonic())) is None:
             return {'error': 'never started'}

@@ -17,7 +17,7 @@ from formation_stabilization import algorithm as alg, config
 from headless_turtlesim.kinematics import WORLD
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT = os.path.join(HERE, '..', 'src', 'formation_stabilization', 'config', 'default.yaml')
+DEFAULT = os.path.join(HERE, '..', 'src', 'formation_bringup', 'config', 'default.yaml')
 
 
 def graphs(report):

@@ -27,7 +27,7 @@ import time
 
 import yaml
 
-from formation_stabilization.roslaunch_process import launch_processes, start_roslaunch, stop_roslaunch
+from formation_testbed.roslaunch_process import launch_processes, start_roslaunch, stop_roslaunch
 
 ROBOT_EXES = ('pose_conv_node', 'first_turn_then_move_node', 'robot_nodes')
 TICK = os.sysconf('SC_CLK_TCK')
@@ -49,7 +49,7 @@ def config(n):
 
 def launch_file(cfg_path, one_process, tick, rtf):
     tick_param = '<param name="/robot_nodes/tick" value="%s"/>' % tick if tick else ''
-    return ('<launch>%s<include file="$(find formation_stabilization)/launch/formation.launch">'
+    return ('<launch>%s<include file="$(find formation_bringup)/launch/formation.launch">'
             '<arg name="config" value="%s"/><arg name="one_process" value="%s"/>'
             '<arg name="real_time_factor" value="%g"/></include></launch>\n'
             % (tick_param, cfg_path, 'true' if one_process else 'false', rtf))

@@ -31,11 +31,14 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
-from formation_stabilization import closed_loop, safety  # noqa: E402
-from formation_stabilization.placement import spawn_poses  # noqa: E402
+import formation_safety as safety  # noqa: E402
+from formation_safety import qp  # noqa: E402
+from formation_testbed.closed_loop import ARENA  # noqa: E402
+from formation_testbed import closed_loop  # noqa: E402
+from formation_testbed.placement import spawn_poses  # noqa: E402
 from headless_turtlesim.kinematics import CENTER  # noqa: E402
 
-CONFIG = os.path.join(ROOT, 'src', 'formation_stabilization', 'config')
+CONFIG = os.path.join(ROOT, 'src', 'formation_bringup', 'config')
 
 
 def load(name):
@@ -67,7 +70,7 @@ def one(job):
     name, seed = job
     start, a, steps = scenario(name, seed)
     off = closed_loop.run(start, a, steps)
-    filt = safety.SafetyFilter()
+    filt = safety.SafetyFilter(ARENA)
     t = time.perf_counter()
     on = closed_loop.run(start, a, steps, safety=filt)
     wall = time.perf_counter() - t
@@ -117,17 +120,17 @@ def table(results, runs, distance):
 def qp_cost(seed=0):
     """Median and worst ms per QP of each solver on the QPs of one swap8 run."""
     problems = []
-    keep = safety.SOLVERS['cvxopt']
+    keep = qp.SOLVERS['cvxopt']
 
     def recording(p, q, g, h):
         problems.append((p, q, g, h))
         return keep(p, q, g, h)
-    filt = safety.SafetyFilter()
+    filt = safety.SafetyFilter(ARENA)
     filt.solve_qp = recording
     start, a, steps = scenario('swap8', seed)
     closed_loop.run(start, a, steps, safety=filt)
     out = {}
-    for name, solve in sorted(safety.SOLVERS.items()):
+    for name, solve in sorted(qp.SOLVERS.items()):
         ts = []
         for prob in problems:
             t = time.perf_counter()
@@ -144,7 +147,7 @@ def picture(path, seed, distance):
     from headless_turtlesim.kinematics import WORLD
     start, a, steps = scenario('swap8', seed)
     fig, axes = plt.subplots(1, 2, figsize=(11, 5.6))
-    for ax, filt, title in ((axes[0], None, 'without the filter'), (axes[1], safety.SafetyFilter(), 'with the filter')):
+    for ax, filt, title in ((axes[0], None, 'without the filter'), (axes[1], safety.SafetyFilter(ARENA), 'with the filter')):
         r = closed_loop.run(start, a, steps, safety=filt, record=True)
         traj = r['trajectory']
         colors = plt.cm.tab10(np.arange(traj.shape[1]) % 10)
@@ -205,7 +208,7 @@ def main():
     results.sort(key=lambda r: (r[0], r[1]))
     md = ['# Safety filter: %d random starts each, with and without it' % args.runs, '',
           'Produced by `/usr/bin/python3 bench/safety.py --runs %d` (the ROS-free model of the loop, '
-          'formation_stabilization.closed_loop; filter defaults of formation_stabilization.safety).' % args.runs, '',
+          'formation_testbed.closed_loop; filter defaults of formation_safety.defaults).' % args.runs, '',
           table(results, args.runs, distance)]
     cost = qp_cost()
     md += ['QP cost on the %d QPs of one swap8 run (16 variables, median %d constraints), ms per QP, median / worst:'

@@ -21,8 +21,8 @@ import numpy as np
 
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
 from formation_stabilization import algorithm
-from formation_stabilization.placement import spawn_poses
-from formation_stabilization.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
+from formation_testbed.placement import spawn_poses
+from formation_testbed.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
 
 
 def one_run(launch, seed, rtf, extra, wall_limit=120.0):
@@ -35,7 +35,7 @@ def one_run(launch, seed, rtf, extra, wall_limit=120.0):
         if not wait_for_launch(proc):
             return None
         rospy.init_node('bench_ttf', anonymous=True, disable_signals=True)
-        from formation_stabilization.status import StatusWatcher, positions
+        from formation_common.status import StatusWatcher, positions
         watcher = StatusWatcher('/formation_stabilization/status')
         st = watcher.wait(wall_timeout=max(0.0, deadline - time.monotonic()))
         if st is None:

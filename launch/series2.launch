@@ -4,7 +4,7 @@
        [exit_when_done:=false] and every arg of formation.launch (see the README). -->
   <!-- Every arg of formation.launch with its default and doc, declared here so that an <include>
        of this file may set any of them: written by tools/sync_launch_args.py, checked by make unit. -->
-  <arg name="config" default="$(find formation_stabilization)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>
+  <arg name="config" default="$(find formation_bringup)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>
   <arg name="seed" default="2" doc="random seed of the spawn positions"/>
   <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
   <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
@@ -22,8 +22,9 @@
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
+  <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
   <arg name="exit_when_done" default="true" doc="the launch ends after the scenario summary"/>
-  <include file="$(find formation_stabilization)/launch/series.launch" pass_all_args="true">
+  <include file="$(find formation_bringup)/launch/series.launch" pass_all_args="true">
     <arg name="series" value="2"/>
   </include>
 </launch>

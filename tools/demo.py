@@ -10,7 +10,7 @@ import os
 import sys
 import time
 
-from formation_stabilization.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
+from formation_testbed.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
 
 
 def main():
@@ -40,7 +40,7 @@ def watch(launch, png, wall_limit):
         print('demo: roslaunch did not come up', file=sys.stderr)
         return 1
     rospy.init_node('demo_watch', disable_signals=True)
-    from formation_stabilization.status import StatusWatcher
+    from formation_common.status import StatusWatcher
     watcher = StatusWatcher('/formation_stabilization/status')
     st = watcher.wait(lambda s: s.reached or launch.poll() is not None, max(0.0, deadline - time.monotonic()))
     if st is None or not st.reached:

@@ -19,9 +19,9 @@ import sys
 import threading
 import time
 
-from formation_stabilization.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
+from formation_testbed.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
 
-RVIZ_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src', 'formation_stabilization',
+RVIZ_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src', 'formation_bringup',
                            'rviz', 'formation.rviz')
 
 
@@ -94,7 +94,7 @@ def watch(launch, display, out, args):
     import math
     import rospy
     from std_msgs.msg import Float64
-    from formation_stabilization.status import StatusWatcher
+    from formation_common.status import StatusWatcher
     deadline = time.monotonic() + args.wall_limit
     if not wait_for_launch(launch):
         print('picture: roslaunch did not come up', file=sys.stderr)

@@ -15,8 +15,8 @@ import sys
 import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-LAUNCH = os.path.join(ROOT, 'src', 'formation_stabilization', 'launch')
-FORMATION = os.path.join(LAUNCH, 'formation.launch')
+LAUNCH = os.path.join(ROOT, 'src', 'formation_stabilization', 'launch')   # the entry points
+FORMATION = os.path.join(ROOT, 'src', 'formation_bringup', 'launch', 'formation.launch')
 NOT_PUBLIC = ('formation', 'default_config')   # set by each wrapper, or internal
 EXIT = ('exit_when_done', 'true', 'the launch ends after the scenario summary')
 

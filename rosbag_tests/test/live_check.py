@@ -5,7 +5,7 @@ import unittest
 import rospy
 import rostest
 
-from formation_stabilization.status import wait_summary
+from formation_common.status import wait_summary
 
 
 class Live(unittest.TestCase):

@@ -13,7 +13,7 @@ import rosbag
 import rospy
 import rostest
 
-from formation_stabilization.roslaunch_process import alive, free_port, kill_all, launch_processes
+from formation_testbed.roslaunch_process import alive, free_port, kill_all, launch_processes
 
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
 # The launch runs at real time, as a user's does by default. At 10x (as this test once ran) its

@@ -21,7 +21,7 @@ from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Clock
 
 from formation_stabilization import algorithm
-from formation_stabilization.srv import SetFormation, SetRotation
+from formation_msgs.srv import SetFormation, SetRotation
 from rosbag_tests.bags import SeriesBag
 from rosbag_tests.inverse import affine_form, implied_positions
 

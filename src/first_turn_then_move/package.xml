@@ -13,12 +13,12 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>rospy</exec_depend>
-  <exec_depend>formation_common</exec_depend>   <!-- the parameter checks -->
+  <exec_depend>formation_common</exec_depend>   <!-- the parameter checks, the tick, quaternion -> yaw -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
-  <exec_depend>headless_turtlesim</exec_depend>   <!-- simulate.py: the turtle's step (kinematics) -->
 
   <test_depend>rostest</test_depend>
+  <test_depend>headless_turtlesim</test_depend>   <!-- the rostest drives the simulator; test/unit/simulate.py steps its kinematics -->
   <test_depend>rosunit</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>rosgraph_msgs</test_depend>

@@ -3,14 +3,19 @@
   <name>formation_common</name>
   <version>0.1.0</version>
   <description>
-    ROS-free checks of parameter values shared by the workspace's nodes (a finite number within
-    bounds, an integer, a bool, a frame name, a workspace rectangle, a ROS base name, a list of
-    agent names), each giving the reason a value is refused in one style. Plain Python.
+    Utilities every package of the formation workspace may depend on without pulling a
+    controller, the formation law or the simulator: the checks of parameter values (params: a
+    finite number within bounds, an integer, a bool, a frame name, a workspace rectangle, a ROS
+    base name, a list of agent names, each giving the reason a value is refused in one style;
+    plain Python), the drivers' tick in ROS time (tick), quaternion -> yaw (geometry), and
+    waiting on the formation node's latched status (status).
   </description>
   <maintainer email="formation@example.org">Formation workspace maintainers</maintainer>
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>rospy</exec_depend>            <!-- tick, status -->
+  <exec_depend>formation_msgs</exec_depend>   <!-- status: FormationStatus, ScenarioEvent -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -13,7 +13,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>rospy</exec_depend>
-  <exec_depend>formation_common</exec_depend>   <!-- the parameter checks -->
+  <exec_depend>formation_common</exec_depend>   <!-- the parameter checks; its quaternion_yaw tests the inverse of yaw_to_quaternion -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>turtlesim</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
@@ -23,5 +23,4 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>tf2_msgs</test_depend>
-  <test_depend>first_turn_then_move</test_depend>   <!-- quaternion_yaw, the inverse of yaw_to_quaternion -->
 </package>

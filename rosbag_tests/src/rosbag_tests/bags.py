@@ -10,11 +10,11 @@ import yaml
 
 
 EVENTS_TOPIC = '/scenario/events'
-KIND_NAMES = {0: 'start', 1: 'done', 2: 'summary'}   # formation_stabilization/ScenarioEvent
+KIND_NAMES = {0: 'start', 1: 'done', 2: 'summary'}   # formation_msgs/ScenarioEvent
 
 
 def event_dict(msg):
-    """A recorded formation_stabilization/ScenarioEvent as the dict the checks read: series,
+    """A recorded formation_msgs/ScenarioEvent as the dict the checks read: series,
     step, kind ('start', 'done', 'summary'), what, t (its stamp), ok, duration, agent, detail,
     and action {'service', 'request'} when the step called a service."""
     ev = dict(series=msg.series, step=msg.step, kind=KIND_NAMES.get(msg.kind, str(msg.kind)), what=msg.what,

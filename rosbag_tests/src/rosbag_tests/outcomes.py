@@ -3,12 +3,12 @@ apart from the bag reading in rosbag_tests.bags."""
 import numpy as np
 
 from formation_stabilization import algorithm
-from formation_stabilization.series import SERIES
+from formation_testbed.series import SERIES
 from headless_turtlesim.kinematics import WORLD
 
 
 def expected_final(bag):
-    """(formation, theta) the series must end in (formation_stabilization.series.SERIES)."""
+    """(formation, theta) the series must end in (formation_testbed.series.SERIES)."""
     series = SERIES[bag.summary()['series']]
     return series.final, series.final_theta(float(bag.params.get('theta', 0.0)))
 

@@ -14,7 +14,7 @@ import rosbag
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64
 
-from formation_stabilization.msg import ScenarioEvent
+from formation_msgs.msg import ScenarioEvent
 
 from rosbag_tests import plot as plot_bag
 

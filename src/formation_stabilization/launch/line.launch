@@ -5,7 +5,7 @@
        [safety:=true|false] [safety_distance:=M]; every arg is formation.launch's (see the README). -->
   <!-- Every arg of formation.launch with its default and doc, declared here so that an <include>
        of this file may set any of them: written by tools/sync_launch_args.py, checked by make unit. -->
-  <arg name="config" default="$(find formation_stabilization)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>
+  <arg name="config" default="$(find formation_bringup)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>
   <arg name="seed" default="0" doc="random seed of the spawn positions"/>
   <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
   <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
@@ -23,7 +23,8 @@
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
-  <include file="$(find formation_stabilization)/launch/formation.launch" pass_all_args="true">
+  <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
+  <include file="$(find formation_bringup)/launch/formation.launch" pass_all_args="true">
     <arg name="formation" value="line"/>
   </include>
 </launch>

@@ -14,7 +14,7 @@ from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Log
 
 from formation_stabilization import algorithm
-from formation_stabilization.msg import ActiveFormation
+from formation_msgs.msg import ActiveFormation
 
 SQUARE = np.array([[0, 0], [0, 3], [3, 3], [3, 0]], float)
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']

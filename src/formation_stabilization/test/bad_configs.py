@@ -5,7 +5,9 @@ import os
 
 import yaml
 
-DEFAULT = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'config', 'default.yaml')
+# the report's config
+DEFAULT = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'formation_bringup', 'config',
+                       'default.yaml')
 
 
 def default_config():

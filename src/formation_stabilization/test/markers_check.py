@@ -24,8 +24,8 @@ import yaml
 from geometry_msgs.msg import PoseStamped
 from visualization_msgs.msg import Marker, MarkerArray
 
-from formation_stabilization.msg import FormationStatus
-from formation_stabilization.srv import SetFormation, SetRotation
+from formation_msgs.msg import FormationStatus
+from formation_msgs.srv import SetFormation, SetRotation
 from headless_turtlesim.kinematics import WORLD
 
 PER_AGENT = ('slots', 'goals', 'safety', 'robots', 'names')

@@ -10,8 +10,8 @@ import rostest
 from std_msgs.msg import Float64
 
 from fixed_poses import FixedPoses
-from formation_stabilization.srv import SetFormation, SetRotation
-from formation_stabilization.status import StatusWatcher, positions, started
+from formation_msgs.srv import SetFormation, SetRotation
+from formation_common.status import StatusWatcher, positions, started
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 POSITIONS = [(1.0, 2.0), (8.5, 1.5), (6.0, 9.0), (2.5, 7.0)]

@@ -8,7 +8,9 @@ import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_srvs.srv import SetBool, SetBoolResponse
 
-from first_turn_then_move.control import FirstTurnThenMove, quaternion_yaw
+from formation_common.geometry import quaternion_yaw
+from formation_common.tick import run_ticks
+from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.freshness import GOAL, POSE, Freshness, InputReport
 from first_turn_then_move.params import check_params, frame_name
 
@@ -152,63 +154,6 @@ def read_params():
     for text in warnings:
         rospy.logwarn('first_turn_then_move: ' + text)
     return values
-
-
-class TickRate(object):
-    """``rospy.Rate`` for a controller under simulated time, without its two slips.
-
-    rospy's Rate.sleep reads the time once for what is left of the period and once more as the
-    start of the sleep, so a /clock that comes between the two moves the tick later; and
-    rospy.sleep tests the time outside the lock it then waits on, so a /clock that comes just
-    between is missed and the sleeper waits 0.5 s wall for the next one. A simulator that keeps
-    pace with its drivers (headless_turtlesim ``~pace``) waits for exactly this tick, so each
-    slip stalls it. Here the ticks are fixed multiples of the period (the next is the last plus
-    the period, as ros::Rate's), and the time is tested under rospy's time condition, which
-    /clock notifies after it sets the time. On wall time it is rospy.Rate. Raises what
-    Rate.sleep raises (ROSInterruptException at shutdown, ROSTimeMovedBackwardsException).
-    """
-
-    def __init__(self, hz):
-        self.period = rospy.Duration.from_sec(1.0 / hz)
-        self.wall = rospy.rostime.is_wallclock()
-        self.rate = rospy.Rate(hz) if self.wall else None
-        self.last = rospy.rostime.get_rostime()
-
-    def sleep(self):
-        if self.wall:
-            return self.rate.sleep()
-        cond = rospy.rostime.get_rostime_cond()
-        target = self.last + self.period
-        start = rospy.rostime.get_rostime()
-        with cond:
-            while True:
-                if rospy.core.is_shutdown():
-                    raise rospy.ROSInterruptException('ROS shutdown request')
-                now = rospy.rostime.get_rostime()
-                if now < start:
-                    self.last = now
-                    raise rospy.ROSTimeMovedBackwardsException((start - now).to_sec())
-                if now >= target:
-                    break
-                cond.wait(0.5)
-        # a tick more than two periods late (a stall, a paused simulator) starts afresh
-        self.last = now if now - target > self.period * 2 else target
-
-
-def run_ticks(nodes, rate_hz):
-    """Call tick() of every one of ``nodes`` at ``rate_hz`` (ROS time) until shutdown; a jump
-    of ROS time backwards drops what each had stored."""
-    rate = TickRate(rate_hz)
-    while not rospy.is_shutdown():
-        for node in nodes:
-            node.tick()
-        try:
-            rate.sleep()
-        except rospy.ROSTimeMovedBackwardsException:
-            for node in nodes:
-                node.time_jumped()
-        except rospy.ROSInterruptException:
-            break
 
 
 def main():

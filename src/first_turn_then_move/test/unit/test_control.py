@@ -7,7 +7,7 @@ from hypothesis import assume, given, settings, strategies as st
 from first_turn_then_move.control import (DEFAULTS, DRIVE, STOP, TURN, FirstTurnThenMove,
                                           angle_diff, clamp, heading_error, min_time_to_goal,
                                           validate_params)
-from first_turn_then_move.simulate import simulate, unicycle_step
+from simulate import simulate, unicycle_step
 from headless_turtlesim.kinematics import WORLD   # m, turtlesim's world side
 
 coord = st.floats(min_value=0.0, max_value=WORLD)

@@ -1,5 +1,5 @@
 """Unit tests of the pose/goal freshness bookkeeping."""
-from first_turn_then_move.control import quaternion_yaw
+from formation_common.geometry import quaternion_yaw
 from first_turn_then_move.freshness import GOAL, POSE, Freshness
 
 import math

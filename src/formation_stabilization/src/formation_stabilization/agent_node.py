@@ -19,7 +19,7 @@ formation config; launch_agents and robot.launch pass them):
 
 Subscribes robot_pose (its own), ../<neighbour>/robot_pose for each neighbour (the agents are
 sibling namespaces: /turtle1/robot_pose beside /turtle0), both geometry_msgs/PoseStamped, and
-active_formation (formation_stabilization/ActiveFormation, latched: remapped by the launch files
+active_formation (formation_msgs/ActiveFormation, latched: remapped by the launch files
 to the coordinator's /formation_stabilization/active_formation). Publishes goal
 (geometry_msgs/PoseStamped). Nothing else: the agent knows nobody beyond its neighbours.
 """
@@ -31,7 +31,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 
 from formation_stabilization import config, distributed, node_common
-from formation_stabilization.msg import ActiveFormation
+from formation_msgs.msg import ActiveFormation
 
 
 class AgentNode:

@@ -6,12 +6,12 @@ config.from_params, with the same refusals): ~agents, ~adjacency, ~formations, ~
 ~theta, ~rate (status updates per second here), ~reached_tolerance, ~stale_timeout, ~frame_id,
 ~workspace (poses outside are ignored).
 
-Publishes ~active_formation (formation_stabilization/ActiveFormation, latched): the formation
+Publishes ~active_formation (formation_msgs/ActiveFormation, latched): the formation
 every agent follows (name, theta, Z*, change counter), at start-up and on every change.
 Services ~set_formation, ~set_rotation (as the central node's: a bad request gets success false
 and the reason). Monitoring only: subscribes <agent>/robot_pose of every agent and publishes
 ~shape_error (std_msgs/Float64, while every pose is fresh) and ~status
-(formation_stabilization/FormationStatus, latched; on every change and once a second of ROS
+(formation_msgs/FormationStatus, latched; on every change and once a second of ROS
 time), as the central node does. Like it, it sets no parameter at run time.
 """
 import threading
@@ -22,7 +22,7 @@ from std_msgs.msg import Float64
 
 from formation_stabilization import algorithm, config, node_common
 from formation_stabilization.monitor import Monitor
-from formation_stabilization.msg import ActiveFormation, FormationStatus
+from formation_msgs.msg import ActiveFormation, FormationStatus
 
 DIM = 2
 STATUS_PERIOD = 1.0   # s of ROS time between two status messages when nothing changes
@@ -82,7 +82,7 @@ class Coordinator:
             now, self.cfg.frame_id, self.name, self.theta, self.z, self.cfg.agents, m.error,
             rospy.Time.from_sec(m.started) if m.started is not None else None,
             rospy.Time.from_sec(m.reached_at) if m.reached else None, m.change,
-            m.waiting(), m.silent(now.to_sec()))
+            m.waiting(), m.silent(now.to_sec()), self.cfg.workspace)
         self.status_pub.publish(msg)
         self.last_status = now
 

@@ -21,11 +21,11 @@ Private parameters (defaults):
     ~safety_distance   m between robot centres kept by the safety filter: circles of radius
                        safety_distance / 2 around every robot; 0 draws none (0.0)
     ~workspace         [xmin, ymin, xmax, ymax] of the walls (the config's workspace, else
-                       turtlesim's world)
+                       required: the launch files set the arena)
     ~frame_id          frame of robot_pose, goal and the markers (the config's, world)
 
 Subscribes (relative names): <agent>/robot_pose and <agent>/goal (geometry_msgs/PoseStamped),
-<formation_node>/status (formation_stabilization/FormationStatus). Publishes ~markers
+<formation_node>/status (formation_msgs/FormationStatus). Publishes ~markers
 (visualization_msgs/MarkerArray) at ~rate.
 """
 import math
@@ -38,10 +38,10 @@ from geometry_msgs.msg import Point, PoseStamped
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from first_turn_then_move.control import quaternion_yaw
+from formation_common import params as checks
+from formation_common.geometry import quaternion_yaw
 from formation_stabilization import config, markers, node_common
-from formation_stabilization.msg import FormationStatus
-from headless_turtlesim.kinematics import WORLD
+from formation_msgs.msg import FormationStatus
 
 LOG_PERIOD = 5.0
 TYPES = {markers.ARROW: Marker.ARROW, markers.CYLINDER: Marker.CYLINDER, markers.SPHERE: Marker.SPHERE,
@@ -210,12 +210,11 @@ def read_params():
                                      rospy.get_param('~stale_timeout', cfg.stale_timeout), 0.0, True),
             'safety_distance': _number(problems, 'safety_distance',
                                        rospy.get_param('~safety_distance', 0.0), 0.0, False)}
-    ws = rospy.get_param('~workspace', list(cfg.workspace) if cfg.workspace else [0.0, 0.0, WORLD, WORLD])
-    if not (isinstance(ws, list) and len(ws) == 4
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in ws)
-            and ws[0] < ws[2] and ws[1] < ws[3]):
-        problems.append(('workspace', 'must be [xmin, ymin, xmax, ymax] with xmin < xmax, ymin < ymax, got %r'
-                         % (ws,)))
+    ws = rospy.get_param('~workspace', list(cfg.workspace) if cfg.workspace else None)
+    reason = ('required: the arena [xmin, ymin, xmax, ymax], m (neither ~workspace nor the formation '
+              'node\'s workspace is set)' if ws is None else checks.workspace(ws))
+    if reason:
+        problems.append(('workspace', reason))
     opts['workspace'] = ws
     frame_id = rospy.get_param('~frame_id', cfg.frame_id)
     if not isinstance(frame_id, str) or not frame_id.lstrip('/'):

@@ -17,7 +17,7 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
 (geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped).
 Publishes ~shape_error (std_msgs/Float64) at every update and ~status
-(formation_stabilization/FormationStatus, latched): at once when something changes (a formation
+(formation_msgs/FormationStatus, latched): at once when something changes (a formation
 or rotation asked for, the first update with every pose, the formation reached or left, agents
 going silent or coming back), otherwise once a second of ROS time. Services ~set_formation,
 ~set_rotation. The parameters are the node's input only: it sets none at run time.
@@ -29,7 +29,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
-from formation_stabilization.msg import FormationStatus
+from formation_msgs.msg import FormationStatus
 
 from formation_stabilization import algorithm, config, node_common
 
@@ -231,7 +231,7 @@ class FormationNode:
             st = node_common.status_message(
                 now, self.cfg.frame_id, self.formation_name, self.theta, self.z, self.cfg.agents,
                 self.error, self.started, self.below_since if self.reached else None, self.change,
-                self.waiting, self.silent)
+                self.waiting, self.silent, self.cfg.workspace)
             self.last_status = now
         self.status_pub.publish(st)
 

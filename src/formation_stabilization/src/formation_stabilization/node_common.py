@@ -12,10 +12,10 @@ import sys
 import numpy as np
 import rospy
 
-from first_turn_then_move.node import TickRate
+from formation_common.tick import TickRate
 from formation_stabilization import config
-from formation_stabilization.msg import FormationStatus
-from formation_stabilization.srv import (SetFormation, SetFormationResponse, SetRotation,
+from formation_msgs.msg import FormationStatus
+from formation_msgs.srv import (SetFormation, SetFormationResponse, SetRotation,
                                          SetRotationResponse)
 
 
@@ -80,16 +80,17 @@ def advertise_formation_services(cfg, dim, current, select, followers=''):
 
 
 def status_message(now, frame_id, formation, theta, z, agents, error, started, reached_at, change,
-                   waiting, silent):
+                   waiting, silent, workspace=None):
     """The ~status of the formation node and of the coordinator (see FormationStatus.msg).
     ``started`` and ``reached_at`` are rospy.Time, or None for not yet: reached is reached_at
-    given, and the shape error is NaN until started."""
+    given, and the shape error is NaN until started. ``workspace``: the arena, or None."""
     st = FormationStatus()
     st.header.stamp = now
     st.header.frame_id = frame_id
     st.formation, st.theta, st.change = formation, theta, change
     st.positions = [float(v) for v in np.asarray(z, float).ravel()]
     st.agents = list(agents)
+    st.workspace = [] if workspace is None else [float(v) for v in workspace]
     st.shape_error = error if started is not None else math.nan
     if started is not None:
         st.started = started

@@ -93,11 +93,11 @@ def test_synchronous_agents_are_the_central_iteration(seed, theta):
 
 
 def _eight():
-    """config/eight.yaml's graph: 8 agents, a sparse directed graph."""
+    """formation_bringup/config/eight.yaml's graph: 8 agents, a sparse directed graph."""
     import os
     import yaml
     here = os.path.dirname(os.path.abspath(__file__))
-    with open(os.path.join(here, '..', '..', 'config', 'eight.yaml')) as f:
+    with open(os.path.join(here, '..', '..', '..', 'formation_bringup', 'config', 'eight.yaml')) as f:
         cfg = config.from_params(yaml.safe_load(f), dim=2)
     return cfg.adjacency, next(iter(cfg.formations.values()))
 
@@ -156,7 +156,7 @@ def test_agent_params_of_a_sparse_directed_graph():
     import os
     import yaml
     here = os.path.dirname(os.path.abspath(__file__))
-    with open(os.path.join(here, '..', '..', 'config', 'eight.yaml')) as f:
+    with open(os.path.join(here, '..', '..', '..', 'formation_bringup', 'config', 'eight.yaml')) as f:
         cfg = config.from_params(yaml.safe_load(f), dim=2)
     rows = distributed.agent_params(cfg)
     for i, name in enumerate(cfg.agents):

@@ -4,7 +4,7 @@ import math
 import pytest
 from hypothesis import given, strategies as st
 
-from first_turn_then_move.control import quaternion_yaw   # the one quaternion -> yaw
+from formation_common.geometry import quaternion_yaw   # the one quaternion -> yaw
 from pose_conv.conversion import (child_frame_from_namespace, is_finite_pose, turtle_pose_to_pose3d,
                                   yaw_to_quaternion)
 

@@ -27,7 +27,7 @@ def normalize_angle(theta):
 def unicycle_step(x, y, theta, v, w, dt=DT):
     """One turtle's step in world coordinates, driven by (v, w): the same arithmetic as
     Swarm.step (turn first, then move along the new heading), without walls or the command
-    timeout. The ROS-free models (first_turn_then_move.simulate) step turtles with it."""
+    timeout. The ROS-free models (formation_testbed.simulate) step turtles with it."""
     theta = float(normalize_angle(theta + w * dt))
     return x + math.cos(theta) * v * dt, y + math.sin(theta) * v * dt, theta
 

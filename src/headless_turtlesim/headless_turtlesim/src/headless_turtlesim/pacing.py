@@ -17,7 +17,7 @@ simulator then waits for a command that comes only after a step it will not take
 that lasts ``creep`` wall seconds (0.25) lets one step through and waits again: a driver that
 overslept is reached a step at a time, and a late one (a loaded machine) is run ahead of by at
 most one step per ``creep``. The workspace's drivers tick without that slip
-(first_turn_then_move.node.TickRate), so for them ``creep`` only bounds a stall; 20 ms (it was)
+(formation_common.tick.TickRate), so for them ``creep`` only bounds a stall; 20 ms (it was)
 let the simulator run ahead of drivers that a loaded machine made 20 ms late, which changed the
 results (the package README has the figures).
 

@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(formation_bringup)
+
+find_package(catkin REQUIRED)
+
+catkin_python_setup()
+
+catkin_package()
+
+catkin_install_python(PROGRAMS nodes/launch_agents nodes/robot_nodes
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# the env-loader of machines.launch (an install space: env_loader:=<prefix>/lib/formation_bringup/robot_env.sh)
+install(PROGRAMS scripts/robot_env.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# The whole system's rostests: the launch files with every package's nodes.
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/launch_errors.test)
+  add_rostest(test/respawn.test)
+  # square.launch and line.launch end to end, accelerated, from three seeds each
+  foreach(formation square line)
+    foreach(seed 1 2 3)
+      add_rostest(test/e2e.test ARGS formation:=${formation} seed:=${seed})
+    endforeach()
+  endforeach()
+  # another size: eight turtles on a sparse directed graph, through config:=
+  add_rostest(test/e2e.test ARGS formation:=octagon seed:=5 bound:=200 config:=${PROJECT_SOURCE_DIR}/config/eight.yaml)
+  # lost and late poses (partial asynchrony): still the formation
+  foreach(seed 1 2 3)
+    add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
+  endforeach()
+  # distributed mode: no central node; each agent's subscriptions are its neighbours'; a killed
+  # agent rejoins (the square and the line: separate.test and rosbag_tests' live series 1 and 3
+  # with distributed:=true; by hand: rostest formation_bringup e2e.test distributed:=true jitter:=0.3)
+  add_rostest(test/distributed.test)
+  # each robot's nodes as a roslaunch of its own (robot.launch, ROS_NAMESPACE), one master
+  add_rostest(test/separate.test)
+  # every agent's pose_conv and first_turn_then_move in one process (robot_nodes): the square
+  add_rostest(test/e2e.test ARGS formation:=square seed:=1 one_process:=true)
+  # ... with the same names, parameters and services as the separate nodes, remaps included
+  add_rostest(test/robot_names.test ARGS one_process:=false)
+  add_rostest(test/robot_names.test ARGS one_process:=true)
+  add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
+  add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
+  # the safety filter (on by default): a head-on pair and an eight-turtle swap keep 0.5 m
+  # between centres and reach the swapped formation; series 1 from a start that comes 0.17 m
+  # close without the filter passes with it. The simulator keeps pace with the filter's commands.
+  add_rostest(test/safety.test ARGS case:=swap2)
+  add_rostest(test/safety.test ARGS case:=swap8)
+  add_rostest(test/safety_series1.test ARGS seed:=24)
+endif()

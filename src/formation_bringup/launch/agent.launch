@@ -1,0 +1,53 @@
+<launch>
+  <!-- The robot-side nodes of one agent, in its namespace: pose_conv turns the simulator's (or
+       the localization's) pose into robot_pose, first_turn_then_move drives to the goal.
+       lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers;
+       safety:=true makes the controller publish cmd_vel_wanted, which the central safety_filter
+       turns into cmd_vel (formation.launch starts it).
+       distributed:=true adds this agent's formation_agent, which computes its own goal from its
+       neighbours' robot_pose; agent_params (YAML: neighbours, h, rate, ... of this agent only)
+       configures it (launch_agents cuts it out of the config).
+       one_process:=true: neither pose_conv nor first_turn_then_move is started here (the one
+       robot_nodes process hosts every agent's, robot_nodes.launch, with the same remaps), but
+       their parameters are set here all the same, where both kinds read them. -->
+  <arg name="agent"/>
+  <arg name="respawn" default="false"/>
+  <arg name="lossy" default="false"/>
+  <arg name="drop" default="0.2"/>
+  <arg name="max_delay" default="0.3"/>
+  <arg name="seed" default="0"/>
+  <arg name="safety" default="false"/>
+  <arg name="distributed" default="false"/>
+  <arg name="agent_params" default="{}"/>
+  <arg name="jitter" default="0.0"/>      <!-- the agent's period is 1/rate times U(1 - jitter, 1 + jitter) -->
+  <arg name="coordinator" default="/formation_stabilization"/>   <!-- whose active_formation it follows -->
+  <arg name="one_process" default="false"/>
+  <arg name="workspace"/>   <!-- the arena [xmin, ymin, xmax, ymax], m (launch_agents: the config's) -->
+  <arg name="separate" value="$(eval not one_process)"/>
+  <group ns="$(arg agent)">
+    <node if="$(arg separate)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+      <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
+    </node>
+    <node if="$(arg lossy)" pkg="formation_testbed" type="lossy_relay" name="lossy_relay"
+          respawn="$(arg respawn)">
+      <remap from="in" to="robot_pose_sent"/>
+      <remap from="out" to="robot_pose"/>
+      <param name="drop" value="$(arg drop)"/>
+      <param name="max_delay" value="$(arg max_delay)"/>
+      <param name="seed" value="$(arg seed)"/>
+    </node>
+    <node if="$(arg separate)" pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
+          respawn="$(arg respawn)">
+      <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
+    </node>
+    <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
+          respawn="$(arg respawn)">
+      <remap from="active_formation" to="$(arg coordinator)/active_formation"/>
+      <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+      <rosparam subst_value="true">$(arg agent_params)</rosparam>
+      <param name="jitter" value="$(arg jitter)"/>
+    </node>
+    <!-- the arena: a goal beyond it is not followed -->
+    <rosparam ns="first_turn_then_move" subst_value="true">workspace: $(arg workspace)</rosparam>
+  </group>
+</launch>

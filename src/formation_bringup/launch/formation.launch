@@ -1,0 +1,92 @@
+<launch>
+  <!-- The whole system of the report: simulator, one pose_conv and first_turn_then_move per
+       agent of the config, and the formation_stabilization node. square.launch, line.launch and
+       series.launch (launch/series{1,2,3}.launch) include it; see the README for the args. -->
+  <arg name="formation" default="square"/>   <!-- active formation of the default config -->
+  <arg name="default_config" value="$(find formation_bringup)/config/default.yaml"/>
+  <arg name="config" default="$(find formation_bringup)/config/default.yaml" doc="formation config (YAML of the formation node parameters); its own formation is then the active one"/>   <!-- = default_config -->
+  <arg name="seed" default="0" doc="random seed of the spawn positions"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
+  <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
+  <arg name="bag" default="$(env HOME)/.ros/$(arg formation).bag" doc="where record writes"/>
+  <arg name="sim" default="headless" doc="headless (owns /clock) or turtlesim (the real one, where installed; wall time)"/>      <!-- headless | turtlesim (the real one, where installed) -->
+  <arg name="snapshot_path" default="$(env HOME)/.ros/$(arg formation).png" doc="where the simulator snapshot service writes its PNG"/>
+  <arg name="respawn" default="false" doc="roslaunch respawns every node that dies"/>
+  <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>        <!-- drop and delay robot poses (lossy_relay) -->
+  <arg name="drop" default="0.2" doc="lossy: share of robot poses lost"/>
+  <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
+  <arg name="safety" default="true" doc="the safety_filter between every controller and its robot (false: the report's system exactly)"/>           <!-- safety_filter between every controller and its robot -->
+  <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>   <!-- m between centres (formation_safety.safety.DEFAULTS) -->
+  <arg name="distributed" default="false" doc="one formation_agent per robot (its row of the config only) and the formation_coordinator, no central formation node"/>
+  <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
+  <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
+  <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
+  <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
+  <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
+
+  <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
+  <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
+
+  <!-- Without respawn, a simulator or formation node that dies (a refused configuration, say)
+       stops the whole launch, with its message, instead of leaving robots waiting. -->
+  <arg name="required" value="$(eval not arg('respawn'))"/>
+  <node if="$(eval arg('sim') == 'headless')" pkg="headless_turtlesim" type="turtlesim_node"
+        name="turtlesim" output="screen" respawn="$(arg respawn)" required="$(arg required)">
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="snapshot_path" value="$(arg snapshot_path)"/>
+    <!-- keep pace with the drivers: no step more than one control period (the controllers' and
+         the safety filter's 20 Hz) past any driven turtle's last cmd_vel -->
+    <param name="pace" value="0.05"/>
+  </node>
+  <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
+        output="screen" respawn="$(arg respawn)" required="$(arg required)"/>
+
+  <node unless="$(arg distributed)" pkg="formation_stabilization" type="formation_stabilization_node"
+        name="formation_stabilization" output="screen" respawn="$(arg respawn)" required="$(arg required)">
+    <!-- the arena: the config's workspace, else the workspace arg -->
+    <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <rosparam command="load" file="$(arg config)"/>
+    <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
+  </node>
+  <!-- distributed:=true: no central formation node. The coordinator, under the same name, owns
+       set_formation / set_rotation and the status, and publishes the active formation that every
+       agent's formation_agent (agent.launch) follows; the goals come only from the agents. -->
+  <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_coordinator"
+        name="formation_stabilization" output="screen" respawn="$(arg respawn)" required="$(arg required)">
+    <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <rosparam command="load" file="$(arg config)"/>
+    <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
+  </node>
+
+  <!-- safety:=true: the controllers publish cmd_vel_wanted (agent.launch); this node keeps every
+       pair safety_distance apart and clear of the walls, and publishes cmd_vel. -->
+  <node if="$(arg safety)" pkg="formation_safety" type="safety_filter" name="safety_filter"
+        output="screen" respawn="$(arg respawn)" required="$(arg required)">
+    <!-- the agents and the arena come from the formation node's ~status -->
+    <param name="safety_distance" value="$(arg safety_distance)"/>
+  </node>
+
+  <!-- the agents come from the formation node's ~status -->
+  <node pkg="formation_testbed" type="spawn_agents" name="spawn_agents" output="screen" required="true">
+    <param name="seed" value="$(arg seed)"/>
+    <!-- restarts to watch for only when roslaunch respawns: otherwise a simulator that dies ends
+         the launch, and watching costs every agent's robot_pose at full rate -->
+    <param name="watch" value="$(arg respawn)"/>
+  </node>
+
+  <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
+  <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) workspace:='$(arg workspace)'"/>
+
+  <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
+  <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"
+        output="screen" respawn="$(arg respawn)">
+    <!-- the config and state are the formation node's (its parameters and ~status) -->
+    <param if="$(arg safety)" name="safety_distance" value="$(arg safety_distance)"/>  <!-- circles -->
+  </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" respawn="$(arg respawn)"
+        args="-d $(find formation_bringup)/rviz/formation.rviz"/>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
+        args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>
+</launch>

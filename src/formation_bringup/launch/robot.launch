@@ -1,0 +1,42 @@
+<launch>
+  <!-- One robot's own nodes in distributed mode, for running on the robot itself: pose_conv,
+       first_turn_then_move and its formation_agent. No group: the namespace is the robot's,
+       from ROS_NAMESPACE (ROS_NAMESPACE=/turtle0 roslaunch formation_bringup robot.launch
+       neighbours:="{turtle1: 0.333, turtle2: 0.333, turtle3: 0.333}") or from an including
+       <group ns="turtle0"> (machines.launch). The robot knows only its own row of the config:
+       its neighbours and their weights, h and its timing; the formation itself comes from the
+       coordinator's latched active_formation. -->
+  <arg name="neighbours"/>                           <!-- YAML map {name: a_ij > 0}: this robot's row of A -->
+  <arg name="agent" default=""/>                     <!-- default: the last part of the namespace -->
+  <arg name="h" default="0.25"/>
+  <arg name="rate" default="10.0"/>
+  <arg name="jitter" default="0.0"/>
+  <arg name="stale_timeout" default="2.0"/>
+  <arg name="frame_id" default="world"/>
+  <arg name="coordinator" default="/formation_stabilization"/>
+  <arg name="respawn" default="false"/>
+  <arg name="pose_conv" default="true"/>             <!-- false: the localization publishes robot_pose itself -->
+  <!-- the arena [xmin, ymin, xmax, ymax], m: the config's workspace (agent_params prints it);
+       the default is turtlesim's world, the simulator's arena -->
+  <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]"/>
+  <node if="$(arg pose_conv)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+    <param name="frame_id" value="$(arg frame_id)"/>
+  </node>
+  <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
+        respawn="$(arg respawn)">
+    <param name="frame_id" value="$(arg frame_id)"/>
+    <!-- a goal beyond the arena is not followed -->
+    <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+  </node>
+  <node pkg="formation_stabilization" type="formation_agent" name="formation_agent" respawn="$(arg respawn)">
+    <remap from="active_formation" to="$(arg coordinator)/active_formation"/>
+    <param if="$(eval arg('agent') != '')" name="agent" value="$(arg agent)"/>
+    <rosparam subst_value="true">neighbours: $(arg neighbours)</rosparam>
+    <param name="h" value="$(arg h)"/>
+    <param name="rate" value="$(arg rate)"/>
+    <param name="jitter" value="$(arg jitter)"/>
+    <param name="stale_timeout" value="$(arg stale_timeout)"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
+    <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+  </node>
+</launch>

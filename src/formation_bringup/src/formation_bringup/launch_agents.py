@@ -1,0 +1,125 @@
+"""launch_agents: starts one set of robot-side nodes per configured agent.
+
+roslaunch XML cannot loop over the configuration's list of agents, so this program reads the
+formation config (YAML), writes a launch file that includes ``agent.launch`` once per agent,
+and replaces itself with ``roslaunch`` on it. roslaunch then owns those nodes: respawn, output
+and a clean stop on Ctrl-C (the parent roslaunch's SIGINT reaches this process).
+
+Usage (from a launch file): launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]
+each name:=value is passed on to every agent.launch include (``workspace:=`` replaced by the
+config's own workspace when it has one);
+one_process:=true also includes robot_nodes.launch once: one process for every agent's
+pose_conv and first_turn_then_move. --sim is checked here, so that a
+launch file given an unknown simulator stops at once with a message saying so.
+"""
+import json
+import os
+import sys
+import tempfile
+
+import rospkg
+import yaml
+from xml.sax.saxutils import quoteattr
+
+from formation_common import params as checks
+from formation_stabilization import config, distributed
+
+SIMULATORS = ('headless', 'turtlesim')
+
+
+def agent_params_args(cfg):
+    """distributed:=true: {agent: [('agent_params', its formation_agent parameters as YAML)]},
+    each agent's row of the config only. A config that the formation coordinator will refuse
+    gives none: the coordinator then stops the launch with the reason."""
+    try:
+        rows = distributed.agent_params(config.from_params(cfg, dim=distributed.DIM))
+    except config.ConfigError:
+        return None
+    return {name: [('agent_params', yaml.safe_dump(row, default_flow_style=True).strip())]
+            for name, row in rows.items()}
+
+
+def _true(value):
+    """roslaunch's reading of a bool arg."""
+    return str(value).strip().lower() in ('true', '1')
+
+
+# the args of robot_nodes.launch that launch_agents passes on (the rest are agent.launch's only)
+ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety')
+
+
+def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, per_agent=None):
+    """A launch file that includes ``agent_launch`` once per agent with ``agent:=<name>`` and the
+    given extra (name, value) args; ``per_agent`` {name: [(arg, value), ...]} adds args of one
+    agent's own (its formation_agent's parameters, in distributed mode). With
+    ``one_process:=true`` among the args it also includes ``robot_nodes_launch`` once, for all
+    agents (the args of it that are among ``args`` passed on); agent.launch then starts no
+    pose_conv or controller of its own."""
+    args = list(args)
+    lines = ['<launch>']
+    for name in agents:
+        lines.append('  <include file=%s>' % quoteattr(agent_launch))
+        lines.append('    <arg name="agent" value=%s/>' % quoteattr(name))
+        for k, v in list(args) + list((per_agent or {}).get(name, ())):
+            lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+        lines.append('  </include>')
+    if _true(dict(args).get('one_process', 'false')):
+        if robot_nodes_launch is None:
+            raise ValueError('one_process:=true needs the robot_nodes launch file')
+        lines.append('  <include file=%s>' % quoteattr(robot_nodes_launch))
+        lines.append('    <arg name="agents" value=%s/>' % quoteattr(json.dumps(list(agents))))
+        for k, v in args:
+            if k in ROBOT_NODES_ARGS:
+                lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+        lines.append('  </include>')
+    lines.append('</launch>')
+    return '\n'.join(lines) + '\n'
+
+
+def main(argv=None):
+    argv = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith('__')]  # drop __name:= etc.
+    if len(argv) >= 2 and argv[0] == '--sim':
+        if argv[1] not in SIMULATORS:
+            sys.stderr.write('launch_agents: unknown sim:=%s (known: %s)\n' % (argv[1], ', '.join(SIMULATORS)))
+            sys.exit(2)
+        argv = argv[2:]
+    if not argv:
+        sys.stderr.write('usage: launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]\n')
+        sys.exit(2)
+    path, extra = argv[0], argv[1:]
+    try:
+        with open(path) as f:
+            cfg = yaml.safe_load(f)
+        agents = cfg['agents']
+    except (OSError, yaml.YAMLError, KeyError, TypeError) as e:
+        sys.stderr.write('launch_agents: cannot read the agents of %s: %s\n' % (path, e))
+        sys.exit(1)
+    if not isinstance(agents, list) or not agents or not all(isinstance(a, str) for a in agents):
+        sys.stderr.write('launch_agents: agents in %s must be a non-empty list of names\n' % path)
+        sys.exit(1)
+    args = []
+    for a in extra:
+        if ':=' not in a:
+            sys.stderr.write('launch_agents: argument %r is not name:=value\n' % a)
+            sys.exit(2)
+        args.append(tuple(a.split(':=', 1)))
+    # the arena: the config's workspace, else the workspace:= given (the simulator's world)
+    if cfg.get('workspace') is not None:
+        reason = checks.workspace(cfg['workspace'])
+        if reason:
+            sys.stderr.write('launch_agents: workspace in %s %s\n' % (path, reason))
+            sys.exit(1)
+        args = [(k, v) for k, v in args if k != 'workspace'] + [('workspace', json.dumps(cfg['workspace']))]
+    distributed_mode = any(k == 'distributed' and v.lower() in ('true', '1') for k, v in args)
+    per_agent = agent_params_args(cfg) if distributed_mode else None
+    launch_dir = os.path.join(rospkg.RosPack().get_path('formation_bringup'), 'launch')
+    agent_launch = os.path.join(launch_dir, 'agent.launch')
+    fd, out = tempfile.mkstemp(prefix='agents-', suffix='.launch',
+                               dir=os.environ.get('ROS_LOG_DIR') or None)
+    with os.fdopen(fd, 'w') as f:
+        f.write(agents_launch_xml(agents, agent_launch, args, os.path.join(launch_dir, 'robot_nodes.launch'),
+                                  per_agent))
+    # A node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
+    # machine) is escalated in seconds, not roslaunch's default 15 + 2 s: the parent roslaunch
+    # waits for this one, and a user's Ctrl-C should stop everything promptly.
+    os.execvp('roslaunch', ['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out])

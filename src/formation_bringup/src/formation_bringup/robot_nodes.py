@@ -1,0 +1,135 @@
+"""The robot_nodes node: every agent's pose_conv and first_turn_then_move in one process.
+
+What a nodelet manager does for roscpp: one process (one ROS node, ``/robot_nodes``) hosts, for
+each agent of ``~agents``, a ``pose_conv.node.PoseConv`` and a
+``first_turn_then_move.node.FirstTurnThenMoveNode`` (the classes of the separate nodes), each
+with the names the separate node would have in the agent's namespace
+(formation_bringup.robot_scope):
+
+    sub  /<agent>/pose        turtlesim/Pose               (pose_conv)
+    pub  /<agent>/robot_pose  geometry_msgs/PoseStamped    (pose_conv)
+    pub  /tf                                                (pose_conv, when publish_tf)
+    sub  /<agent>/robot_pose, /<agent>/goal  PoseStamped    (first_turn_then_move)
+    pub  /<agent>/cmd_vel     geometry_msgs/Twist           (first_turn_then_move)
+    srv  /<agent>/first_turn_then_move/set_enabled  std_srvs/SetBool
+
+Each agent's parameters are read where the separate nodes read theirs:
+``/<agent>/pose_conv/{frame_id,child_frame_id,publish_tf}`` and
+``/<agent>/first_turn_then_move/{rate,timeout,frame_id,max_linear,...,workspace}`` (see those
+nodes). A bad one is fatal: logfatal naming it (the full name), exit 1.
+
+Private parameters:
+    ~agents                      list of agent names (required; the launch passes the config's)
+    ~pose_conv_remap             {name: new name} applied to every pose_conv's topics, as a
+                                 <remap> in agent.launch ({robot_pose: robot_pose_sent} for lossy:=true)
+    ~first_turn_then_move_remap  the same for the controllers ({cmd_vel: cmd_vel_wanted} for safety:=true)
+    ~tick                        'shared' (default: one loop ticks every controller of a rate) or
+                                 'per_agent' (one loop per controller, as separate nodes have)
+    ~intra_process               bool (true): each pose_conv hands its robot pose to its agent's
+                                 controller directly, in this process (as nodelets in one manager
+                                 pass messages: no serialisation, no loopback connection, no
+                                 backlog behind the other agents' messages); robot_pose is still
+                                 published for every other node. Only where the controller's
+                                 robot_pose is pose_conv's (not with lossy:=true, where the
+                                 lossy_relay sits between them). false: the controller subscribes
+                                 robot_pose like the separate node.
+"""
+import sys
+import threading
+
+import rospy
+import tf2_ros
+
+from formation_common.tick import run_ticks
+from first_turn_then_move.control import FirstTurnThenMove
+from first_turn_then_move.node import FirstTurnThenMoveNode
+from first_turn_then_move.params import check_params as controller_params
+from formation_common import params as checks
+from formation_bringup import robot_scope
+from pose_conv.node import PoseConv
+from pose_conv.params import check_params as pose_conv_params
+
+PC, FTM = 'pose_conv', 'first_turn_then_move'
+
+
+def fatal(problems):
+    for p in problems:
+        rospy.logfatal('robot_nodes: ' + p)
+    sys.exit(1)
+
+
+def _getter(prefix):
+    return lambda name, default: rospy.get_param(prefix + name, default)
+
+
+def read_config():
+    """The node's own and every agent's parameters, all checked; fatal on any problem."""
+    agents = rospy.get_param('~agents', None)
+    problems = ['bad parameter ~agents: ' + p for p in robot_scope.check_agents(agents)]
+    remaps = {}
+    for node in (PC, FTM):
+        remaps[node] = rospy.get_param('~%s_remap' % node, None)
+        problems += ['bad parameter ~%s_remap: %s' % (node, p)
+                     for p in robot_scope.check_remap(node, remaps[node])]
+    tick = rospy.get_param('~tick', 'shared')
+    if tick not in robot_scope.TICKS:
+        problems.append('bad parameter ~tick: must be one of %s, got %r' % (', '.join(robot_scope.TICKS), tick))
+    intra = rospy.get_param('~intra_process', True)
+    if checks.boolean(intra):
+        problems.append('bad parameter ~intra_process: ' + checks.boolean(intra))
+    if problems:
+        fatal(problems)
+    per_agent, warnings = {}, []
+    for agent in agents:
+        ns = robot_scope.agent_namespace(agent)
+        prefix = robot_scope.private_prefix(agent, PC)
+        pc, pc_problems = pose_conv_params(_getter(prefix), ns, prefix)
+        prefix = robot_scope.private_prefix(agent, FTM)
+        ftm, ftm_problems, ftm_warnings = controller_params(_getter(prefix), prefix)
+        problems += pc_problems + ['bad parameter %s: %s' % (n, r) for n, r in ftm_problems]
+        warnings += ftm_warnings
+        per_agent[agent] = (pc, ftm)
+    if problems:
+        fatal(problems)
+    for text in warnings:
+        rospy.logwarn('robot_nodes: ' + text)
+    return agents, remaps, tick, intra, per_agent
+
+
+def main():
+    """Hosts every agent's robot-side nodes until shutdown."""
+    rospy.init_node('robot_nodes')
+    agents, remaps, tick, intra, per_agent = read_config()
+    broadcaster = None
+    controllers, rates, direct = {}, {}, 0
+    for agent in agents:
+        (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace) = per_agent[agent]
+        if publish_tf and broadcaster is None:
+            broadcaster = tf2_ros.TransformBroadcaster()   # one /tf publisher for all
+        pc_topics = robot_scope.topic_names(agent, PC, remaps[PC])
+        topics = robot_scope.topic_names(agent, FTM, remaps[FTM])
+        local = intra and topics['robot_pose'] == pc_topics['robot_pose']
+        node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), ftm_frame, timeout, workspace,
+                                     topics=topics,
+                                     service=robot_scope.service_names(agent, FTM)['set_enabled'],
+                                     label='%s/%s' % (agent, FTM), local_pose=local)
+        PoseConv(frame_id, child, publish_tf, pose_topic=pc_topics['pose'],
+                 robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
+                 label='%s/%s' % (agent, PC), local=[node.on_pose] if local else ())
+        direct += local
+        # Client shutdown hooks run before rospy closes its connections: a last zero command each.
+        rospy.on_shutdown(node.publish)
+        controllers[agent], rates[agent] = node, rate
+    groups = robot_scope.tick_groups(rates, tick)
+    rospy.loginfo('robot_nodes: %d agents (%s), a pose_conv and a first_turn_then_move each; %d tick '
+                  'loop%s (%s)%s%s%s' % (
+                      len(agents), ', '.join(agents), len(groups), '' if len(groups) == 1 else 's',
+                      ', '.join(sorted('%g Hz' % r for r in {r for r, _ in groups})),
+                      ', robot_pose handed over in-process for %d' % direct if direct else '',
+                      ''.join(', %s remapped %s' % (n, remaps[n]) for n in (PC, FTM) if remaps[n]),
+                      '' if broadcaster else ', no tf'))
+    threads = [threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate),
+                                name='tick-%s' % group[0], daemon=True) for rate, group in groups]
+    for t in threads:
+        t.start()
+    rospy.spin()

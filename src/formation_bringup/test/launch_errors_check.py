@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""rostest: square.launch with a refused configuration, or an unknown simulator, ends by itself
+within seconds and its output names the problem (no robot is left waiting for goals)."""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import rospy
+import rostest
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bad_configs import default_config  # noqa: E402
+
+from formation_testbed.roslaunch_process import free_port, stop_roslaunch  # noqa: E402
+
+
+# The whole launch from `roslaunch` to its end: a master, the parameters, six processes, the
+# refusing node's start-up and fatal, then the stop of all. Measured on this 2-core machine
+# beside other test suites (load average 17-28): 7.7-36 s, typically 12-18 s. A launch that
+# does not stop by itself never ends; 60 s tells the two apart with room for a loaded machine.
+LIMIT = 60.0
+
+
+def run_launch(case, args, limit=LIMIT):
+    """Runs square.launch on a private master until it ends by itself; fails ``case`` if it
+    is still running after ``limit`` wall seconds. Returns (output, seconds it took)."""
+    env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port())
+    t0 = time.monotonic()
+    with tempfile.TemporaryFile('w+') as out:
+        p = subprocess.Popen(['roslaunch', 'formation_stabilization', 'square.launch', 'real_time_factor:=5'] + args,
+                             env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            p.wait(timeout=limit)
+        except subprocess.TimeoutExpired:
+            pass
+        finally:
+            stop_roslaunch(p, timeout=5.0)
+        out.seek(0)
+        text = out.read()
+    took = time.monotonic() - t0
+    case.assertLess(took, limit, 'the launch did not end by itself within %.0f s; its output ends with:\n%s'
+                    % (limit, text[-3000:]))
+    return text, took
+
+
+class LaunchErrors(unittest.TestCase):
+    def config(self, **changes):
+        cfg = default_config()
+        cfg.update(changes)
+        f = tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False)
+        yaml.safe_dump(cfg, f)
+        f.close()
+        return f.name
+
+    def test_refused_config_stops_the_launch(self):
+        out, took = run_launch(self, ['config:=' + self.config(h=2.0)])
+        self.assertIn('~h: must be < 1', out)
+        rospy.loginfo('bad h: launch ended after %.1f s' % took)
+
+    def test_agents_not_matching_the_formations_stop_the_launch(self):
+        out, took = run_launch(self, ['config:=' + self.config(agents=['turtle0', 'turtle1', 'turtle2'])])
+        self.assertIn('~adjacency: has 4 rows, expected 3', out)
+        rospy.loginfo('agents mismatch: launch ended after %.1f s' % took)
+
+    def test_unknown_simulator_stops_the_launch(self):
+        out, took = run_launch(self, ['sim:=gazebo'])
+        self.assertIn('unknown sim:=gazebo', out)
+        rospy.loginfo('unknown sim: launch ended after %.1f s' % took)
+
+
+if __name__ == '__main__':
+    rospy.init_node('launch_errors_check')
+    rostest.rosrun('formation_bringup', 'launch_errors', LaunchErrors)

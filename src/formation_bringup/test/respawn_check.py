@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""rostest: kill -9 a controller, a pose_conv, the formation node and the simulator in turn,
+each once the formation was reached; roslaunch respawns them and the square forms again. After
+the simulator's restart every agent, turtle1 (the simulator's own turtle) too, is back where it
+was when the simulator died."""
+import os
+import signal
+import sys
+import threading
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import rospy
+import rostest
+from turtlesim.msg import Pose
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from e2e_check import wait_formation  # noqa: E402
+from formation_testbed.spawn_agents import at_default_pose  # noqa: E402
+
+VICTIMS = ['/turtle2/first_turn_then_move', '/turtle0/pose_conv', '/formation_stabilization', '/turtlesim']
+SIMULATOR = '/turtlesim'
+# Poses of one agent this far apart in wall time, after mark(), come from two simulators: the
+# running one publishes every 1.6 ms (16 ms steps at 10x), a restart takes a new process. Once
+# the restart took only 0.43 s (the simulator killed at 46.057 s, the new one moving turtle1
+# back at 46.648 s), under the 0.5 s this was, and turtle1 was never seen restored.
+GAP = 0.1
+# m: spawn_agents puts each turtle at the last pose it heard of, which can be one simulator step
+# (8 mm at most) before the last one this test heard of.
+RESTORE_TOL = 0.02
+RESTORE_LIMIT = 30.0  # wall seconds for every agent to be back after the restart
+
+
+def pid_of(node):
+    master = rosgraph.Master('/respawn_check')
+    uri = master.lookupNode(node)
+    code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/respawn_check')
+    if code != 1:
+        raise RuntimeError('no pid for %s' % node)
+    return pid
+
+
+def kill_and_await_respawn(test, node, timeout):
+    """SIGKILL to ``node``'s process, then wait (``test`` fails after ``timeout`` wall s) until
+    roslaunch has respawned it: a new pid answers under the same name."""
+    pid = pid_of(node)
+    os.kill(pid, signal.SIGKILL)
+    rospy.loginfo('killed %s (pid %d)' % (node, pid))
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            if pid_of(node) != pid:
+                break
+        except Exception:   # not registered again yet, or its old URI no longer answers
+            pass
+        test.assertLess(time.monotonic(), deadline, '%s was not respawned' % node)
+        time.sleep(0.2)
+    rospy.loginfo('%s respawned' % node)
+
+
+class Poses:
+    """After ``mark()``, each agent's last pose from the simulator that dies and its first from the
+    restarted one: the first after a gap of GAP wall seconds, turtlesim's default pose excepted
+    (a restarted simulator's own turtle1, before spawn_agents moves it)."""
+
+    def __init__(self, agents):
+        self.lock = threading.Lock()
+        self.marked = False
+        self.latest, self.when = {}, {}        # each agent's latest pose and its wall time
+        self.before, self.after = {}, {}
+        self.subs = [rospy.Subscriber('/%s/pose' % a, Pose, self._on_pose, a) for a in agents]
+
+    def _on_pose(self, msg, name):
+        now = time.monotonic()
+        with self.lock:
+            if self.marked and name not in self.before and now - self.when.get(name, now) >= GAP:
+                self.before[name] = self.latest[name]     # the dead simulator's last word
+            if (name in self.before and name not in self.after
+                    and not at_default_pose(msg.x, msg.y, msg.theta)):
+                self.after[name] = (msg.x, msg.y)
+            self.latest[name], self.when[name] = (msg.x, msg.y), now
+
+    def mark(self):
+        """Starts watching for a restart: call just before killing the simulator."""
+        with self.lock:
+            self.marked = True
+            self.before, self.after = {}, {}
+            return sorted(self.latest)
+
+    def restored(self):
+        """{agent: (pose before, pose after)} of the agents seen on both sides of the restart."""
+        with self.lock:
+            return {a: (self.before[a], self.after[a]) for a in self.after}
+
+
+class Respawn(unittest.TestCase):
+    def test_formation_survives_killed_nodes(self):
+        wait_formation(self, 'square', 90.0)
+        agents = rospy.get_param('/formation_stabilization/agents')
+        self.assertIn('turtle1', agents)   # turtlesim's own turtle is one of them: checked too
+        # respawn:=true: spawn_agents watches every agent's robot_pose, to put it back after a restart
+        subs = dict(rosgraph.Master('/respawn_check').getSystemState()[1])
+        self.assertEqual([a for a in agents if '/spawn_agents' not in subs.get('/%s/robot_pose' % a, [])], [],
+                         'spawn_agents does not watch these robot_pose')
+        poses = Poses(agents)
+        for node in VICTIMS:
+            if node == SIMULATOR:
+                self.assertEqual(poses.mark(), sorted(agents))
+            kill_and_await_respawn(self, node, 30.0)
+            if node == SIMULATOR:
+                self.check_restored(poses, agents)
+            took, touched = wait_formation(self, 'square', 90.0)
+            self.assertEqual(touched, [])
+
+    def check_restored(self, poses, agents):
+        """Each agent's first pose from the restarted simulator is its last from the dead one."""
+        deadline = time.monotonic() + RESTORE_LIMIT
+        while True:
+            back = poses.restored()
+            if len(back) == len(agents):
+                break
+            self.assertLess(time.monotonic(), deadline, 'after the restart no pose (but the default one) '
+                            'from %s' % ', '.join(sorted(set(agents) - set(back))))
+            time.sleep(0.1)
+        for name in agents:
+            rospy.loginfo('%s: (%.3f, %.3f) before the restart, (%.3f, %.3f) after'
+                          % ((name,) + back[name][0] + back[name][1]))
+        moved = ['%s: (%.3f, %.3f) -> (%.3f, %.3f)' % ((name,) + back[name][0] + back[name][1])
+                 for name in agents
+                 if max(abs(a - b) for a, b in zip(*back[name])) > RESTORE_TOL]
+        self.assertEqual(moved, [], 'not put back where they were')
+
+
+if __name__ == '__main__':
+    rospy.init_node('respawn_check')
+    rostest.rosrun('formation_bringup', 'respawn', Respawn)

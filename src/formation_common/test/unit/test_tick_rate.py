@@ -1,0 +1,79 @@
+"""formation_common.tick.TickRate under simulated time (rospy's time set by hand, no master):
+ticks at fixed multiples of the period, woken by the first clock at or past each, with no slip
+when the clock moves between the tick and the next sleep (rospy.Rate's slip)."""
+import threading
+import time
+
+import pytest
+import rospy
+import rospy.rostime
+
+from formation_common.tick import TickRate
+
+STEP = 0.016     # turtlesim's step
+
+
+@pytest.fixture
+def sim_clock():
+    saved = rospy.rostime._rostime_current, rospy.rostime._rostime_initialized
+    rospy.rostime.set_rostime_initialized(True)
+    rospy.rostime._set_rostime(rospy.Time(0))
+    yield lambda t: rospy.rostime._set_rostime(rospy.Time.from_sec(t))
+    rospy.rostime._rostime_current, rospy.rostime._rostime_initialized = saved
+
+
+def run_clock(set_time, ticks, n_steps, late=False):
+    """Steps a clock of STEP; returns the time each tick saw. ``late``: after each tick the
+    sleeper works on until the clock has moved one step more before it sleeps again."""
+    rate = TickRate(20.0)
+    seen = []
+    done = threading.Event()
+
+    def loop():
+        for _ in range(ticks):
+            rate.sleep()
+            t = rospy.rostime.get_rostime()
+            seen.append(round(t.to_sec(), 3))
+            while late and rospy.rostime.get_rostime() == t:
+                time.sleep(0.001)
+        done.set()
+    th = threading.Thread(target=loop, daemon=True)
+    th.start()
+    for k in range(1, n_steps + 1):
+        if done.is_set():
+            break
+        set_time(k * STEP)
+        time.sleep(0.01)       # the sleeper wakes and records before the next step
+    th.join(2.0)
+    return seen
+
+
+# the first step at or past 0.05, 0.10, 0.15, ...
+EXPECTED = [0.064, 0.112, 0.16, 0.208, 0.256, 0.304]
+
+
+def test_ticks_are_fixed_multiples_of_the_period(sim_clock):
+    assert run_clock(sim_clock, 6, 40) == EXPECTED
+
+
+def test_a_sleeper_late_by_a_step_does_not_drift(sim_clock):
+    # the next tick is the last one plus the period, not the time the sleep started plus it
+    assert run_clock(sim_clock, 6, 40, late=True) == EXPECTED
+
+
+def test_time_going_back_raises(sim_clock):
+    sim_clock(1.0)
+    rate = TickRate(20.0)
+    err = []
+
+    def loop():
+        try:
+            rate.sleep()
+        except rospy.ROSTimeMovedBackwardsException as e:
+            err.append(e)
+    th = threading.Thread(target=loop, daemon=True)
+    th.start()
+    time.sleep(0.05)
+    sim_clock(0.5)
+    th.join(2.0)
+    assert err, 'no ROSTimeMovedBackwardsException'

@@ -1,0 +1,153 @@
+"""The safety filters' deadlock rules, ROS-free: the right-hand bias near neighbours, the
+escape of a robot held still, and the Blocked monitor.
+
+Two robots head-on on a line would both stop at Ds. Before the QP every robot that is close to
+a neighbour (within ``bias_range`` of Ds) and moving toward it has a part of that approach speed
+turned to its right (``bias``), so both swerve to their own right and pass; a group swapping
+places forms a roundabout. A robot turning in place while it faces a neighbour is biased the
+same way (see ``right_bias``). The rule is deterministic and only acts near neighbours. It
+leaves equilibria of its own: a turn-first robot close to a neighbour, its goal heading inside
+the barrier, turns until the bias cancels its turn, and the pair holds still for ever (found
+live under load, and in the model from starts with a pair 0.6-0.9 m apart). So, given the
+time, a robot held still for ``escape_after`` s while it wants to move backs away from its
+nearest neighbour for ``escape_time`` s (the QP keeps that safe too), and its controller has it
+again from further away (``Escape``). ``Blocked`` reports a robot the filter has held still for
+long although it wanted to move.
+"""
+import math
+
+import numpy as np
+
+from formation_safety.defaults import DEFAULTS
+from formation_safety.unicycle import to_point_velocity
+
+# m beyond the bias range at which an escape ends before its time: far enough for the robot
+# to turn freely on the spot when its controller has it again
+ESCAPE_CLEAR = 0.3
+
+# "held still": the filter lets a robot's point move at less than HELD_FRACTION of the speed its
+# controller wants, and that wanted speed is over HELD_MIN_SPEED m/s (Blocked and the escape)
+HELD_MIN_SPEED = 0.02
+HELD_FRACTION = 0.1
+
+
+def held_still(wanted_speed, speed, min_speed=HELD_MIN_SPEED, fraction=HELD_FRACTION):
+    """(n,) bool: robots held still, from their wanted and filtered point speeds (n,)."""
+    wanted_speed, speed = np.asarray(wanted_speed, float), np.asarray(speed, float)
+    return (wanted_speed > min_speed) & (speed < fraction * wanted_speed)
+
+
+def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=None, v=None):
+    """Wanted point velocities with the deadlock-breaking right turn near neighbours.
+
+    A robot turning in place (wanted v <= 0, given ``theta`` and ``v``) while it faces a
+    neighbour counts as approaching it at its point's speed times the cosine of the angle
+    between its heading and the neighbour: otherwise a turn-first controller whose goal is
+    behind the neighbour turns back toward it as fast as the bias turns it away, and the two
+    robots stay facing each other for ever (a livelock the Blocked monitor cannot see, since
+    the robot keeps turning).
+    """
+    if bias == 0.0 or not len(pairs):
+        return u_hat
+    turning = np.zeros(len(points), bool) if v is None else np.asarray(v, float) <= 0.0
+    heading = None if theta is None else np.column_stack((np.cos(theta), np.sin(theta)))
+    speed = np.hypot(u_hat[:, 0], u_hat[:, 1])
+    u = u_hat.copy()
+    near = h < (point_distance + bias_range) ** 2 - point_distance ** 2
+    for (i, j), hij in zip(pairs[near], h[near]):
+        d = points[j] - points[i]
+        r = math.hypot(*d)
+        if r < 1e-9:
+            continue
+        n = d / r
+        closeness = min(1.0, (point_distance + bias_range - r) / bias_range)
+        for k, nk in ((i, n), (j, -n)):
+            approach = float(u_hat[k] @ nk)
+            if turning[k] and heading is not None:
+                approach = max(approach, speed[k] * float(heading[k] @ nk))
+            if approach > 0.0:
+                u[k] += bias * closeness * approach * np.array([nk[1], -nk[0]])
+    return u
+
+
+class Escape:
+    """The deadlock escape's state per robot key: since when each has been held, and until when
+    each escapes."""
+
+    def __init__(self, point_distance, bias_range, max_linear, escape_after, escape_time):
+        self.point_distance, self.bias_range, self.max_linear = point_distance, bias_range, max_linear
+        self.escape_after, self.escape_time = escape_after, escape_time
+        # robot key -> time it has been held since / its escape ends
+        self.held_since, self.escape_until = {}, {}
+
+    def escapes(self, points, u_hat, active, now, ids):
+        """Robots escaping now get, in ``u_hat``, a point velocity straight away from their nearest
+        neighbour's point at max_linear / 2; an escape ends at its time or once no neighbour is
+        within the bias range plus ESCAPE_CLEAR. (n,) bool of the robots escaping."""
+        escaping = np.zeros(len(points), bool)
+        if now is None or self.escape_after <= 0 or len(points) < 2:
+            return escaping
+        for k, key in enumerate(ids):
+            until = self.escape_until.get(key, -math.inf)
+            if not active[k] or until <= now or until - now > self.escape_time:   # (> : time went back)
+                self.escape_until.pop(key, None)
+                continue
+            d = points[k] - points
+            r = np.hypot(d[:, 0], d[:, 1])
+            r[k] = math.inf
+            j = int(np.argmin(r))
+            if r[j] >= self.point_distance + self.bias_range + ESCAPE_CLEAR or r[j] < 1e-9:
+                del self.escape_until[key]            # clear of every neighbour: done
+                continue
+            u_hat[k] = 0.5 * self.max_linear * d[j] / r[j]
+            escaping[k] = True
+        return escaping
+
+    def note_held(self, u_want, u, active, escaping, now, ids):
+        """Starts the escape of every robot held still for escape_after s while it wants to move."""
+        held = held_still(np.hypot(*u_want.T), np.hypot(*u.T)) & active & ~escaping
+        for k, key in enumerate(ids):
+            if held[k]:
+                since = self.held_since.setdefault(key, now)
+                if since > now:                       # time went back
+                    since = self.held_since[key] = now
+                if self.escape_after > 0 and now - since >= self.escape_after:
+                    self.escape_until[key] = now + self.escape_time
+                    del self.held_since[key]
+            else:
+                self.held_since.pop(key, None)
+
+
+class Blocked:
+    """Tracks robots the filter keeps (nearly) still although they want to move.
+
+    A robot is held when it wants its look-ahead point to move faster than ``min_speed`` and the
+    filter lets it move less than ``fraction`` of that; ``update`` returns the robots held for at
+    least ``after`` seconds (each reported once per hold) and ``held_for`` how long each has been.
+    """
+
+    def __init__(self, n, look_ahead=DEFAULTS['look_ahead'], after=5.0, min_speed=HELD_MIN_SPEED,
+                 fraction=HELD_FRACTION):
+        self.l, self.after, self.min_speed, self.fraction = look_ahead, after, min_speed, fraction
+        self.since = [None] * n
+        self.reported = [False] * n
+
+    def update(self, t, poses, wanted, cmd):
+        poses = np.asarray(poses, float).reshape(-1, 3)
+        uw = to_point_velocity(poses[:, 2], *np.asarray(wanted, float).reshape(-1, 2).T, self.l)
+        uc = to_point_velocity(poses[:, 2], *np.asarray(cmd, float).reshape(-1, 2).T, self.l)
+        held = held_still(np.hypot(*uw.T), np.hypot(*uc.T), self.min_speed, self.fraction)
+        new = []
+        for k in range(len(poses)):
+            if held[k]:
+                if self.since[k] is None:
+                    self.since[k] = t
+                if not self.reported[k] and t - self.since[k] >= self.after:
+                    self.reported[k] = True
+                    new.append(k)
+            else:
+                self.since[k], self.reported[k] = None, False
+        return new
+
+    def held_for(self, t):
+        return [0.0 if s is None else t - s for s in self.since]

@@ -1,0 +1,27 @@
+"""The safety filters' tuning: one place for every parameter's default and its check (the
+nodes read the same names as private parameters). ROS-free."""
+from formation_common.params import positive_numbers
+
+DEFAULTS = dict(
+    safety_distance=0.5,   # m, between centres
+    look_ahead=0.1,        # m, l
+    gamma=5.0,             # 1/s, class-K gain (gamma * 0.05 s command period = 0.25 <= 1)
+    buffer=0.1,            # m, added to the point distance: turning within a step, pose and command lag
+                           # (0.02 m let live 8-turtle runs on a loaded machine come 0.41 m close)
+    wall_margin=0.25,      # m, centre to wall (half the default safety distance: a robot's radius)
+    max_linear=0.5,        # m/s, first_turn_then_move's default cap
+    max_angular=1.5,       # rad/s, idem
+    bias=3.0,              # right turn per unit approach speed near a neighbour (0 = none)
+    bias_range=0.3,        # m beyond Ds where the right bias starts
+    escape_after=1.0,      # s a robot is held still while it wants to move before it backs away (0 = never)
+    escape_time=1.0,       # s it then moves away from its nearest neighbour instead
+)
+
+# the parameters that may be 0 (every other one must be > 0)
+MAY_BE_ZERO = ('buffer', 'wall_margin', 'bias', 'bias_range', 'escape_after')
+
+
+def validate(params):
+    """Return a list of (name, reason) for every bad filter parameter."""
+    return positive_numbers({name: params.get(name, default) for name, default in DEFAULTS.items()},
+                            or_zero=MAY_BE_ZERO)

@@ -1,0 +1,29 @@
+"""The look-ahead point of a unicycle, a single integrator: poses to points, (v, w) to point
+velocities and back (Wang, Ames, Egerstedt 2017). ROS-free.
+
+Robot i is represented by the point p_i a distance ``look_ahead`` (l) ahead of its centre,
+p_i = x_i + l (cos th_i, sin th_i), whose velocity is
+    u = v (cos th, sin th) + w l (-sin th, cos th)      and back   v = e . u,  w = (e_perp . u) / l.
+"""
+import numpy as np
+
+
+def look_ahead_points(poses, l):
+    """(n, 2) points a distance l ahead of poses (n, 3) = (x, y, theta)."""
+    poses = np.asarray(poses, float).reshape(-1, 3)
+    return poses[:, :2] + l * np.column_stack((np.cos(poses[:, 2]), np.sin(poses[:, 2])))
+
+
+def to_point_velocity(theta, v, w, l):
+    """Velocity (n, 2) of the look-ahead points of unicycles doing (v, w)."""
+    theta, v, w = (np.asarray(a, float) for a in (theta, v, w))
+    c, s = np.cos(theta), np.sin(theta)
+    return np.column_stack((v * c - w * l * s, v * s + w * l * c))
+
+
+def to_unicycle(theta, u, l):
+    """(v, w) arrays of unicycles whose look-ahead points move with u (n, 2)."""
+    theta = np.asarray(theta, float)
+    u = np.asarray(u, float).reshape(-1, 2)
+    c, s = np.cos(theta), np.sin(theta)
+    return c * u[:, 0] + s * u[:, 1], (-s * u[:, 0] + c * u[:, 1]) / l

@@ -1,0 +1,5 @@
+"""Installs the formation_testbed Python package (catkin_python_setup)."""
+from catkin_pkg.python_setup import generate_distutils_setup
+from setuptools import setup
+
+setup(**generate_distutils_setup(packages=['formation_testbed'], package_dir={'': 'src'}))

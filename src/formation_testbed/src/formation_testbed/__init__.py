@@ -1,0 +1,1 @@
+"""The formation workspace's simulation testbed (spawner, scenario, lossy relay, models)."""

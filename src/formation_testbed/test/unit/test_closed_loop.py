@@ -1,0 +1,55 @@
+"""The safety filter in the ROS-free model of the whole closed loop (formation_testbed.closed_loop):
+the deadlock rules hold the formation's runs, not only single steps."""
+import numpy as np
+import pytest
+
+from formation_safety import DEFAULTS, SafetyFilter
+from formation_testbed import closed_loop
+from formation_testbed.closed_loop import ARENA
+from formation_testbed.placement import spawn_poses
+
+# the report's graph and line (formation_bringup/config/default.yaml)
+REPORT_A = (np.ones((4, 4)) - np.eye(4)) / 3
+REPORT_LINE = [[0, 0], [1, 1], [2, 2], [3, 3]]
+
+
+def test_turn_first_livelock_is_broken():
+    # series 3, seed 15 (bench/safety.py), in the ROS-free closed loop: two of the four turtles
+    # end up facing each other at the barrier with their goals behind each other; with the
+    # turn-first controller, the right bias alone turned each robot away exactly as fast as its
+    # controller turned it back, and the line was never reached. Turning in place toward a
+    # neighbour now counts as approaching it.
+    start = np.array(spawn_poses(4, 15))
+    r = closed_loop.run(start, REPORT_A, [(REPORT_LINE, 0.0)],
+                        safety=SafetyFilter(ARENA), step_timeout=60.0)
+    assert r['reached'], r
+    assert r['closest'] >= DEFAULTS['safety_distance']
+
+
+# Starts with one pair 0.6-0.9 m apart (turtle2, turtle3), the report's graph, to the line:
+# without the escape each of these froze with that pair 0.61 m apart, both turning in place
+# toward a heading inside the barrier until the right bias cancelled the turn (series 3 seed 3
+# did the same live, under load, after a 2 s pose stall).
+HELD_STARTS = {
+    3: [[2.185, 2.253, 1.474], [3.394, 4.965, -2.427], [7.91, 5.332, -0.683], [8.534, 5.711, 0.105]],
+    9: [[8.462, 7.229, -2.975], [3.795, 8.823, -0.394], [6.325, 8.383, -0.095], [6.033, 8.909, -2.732]],
+    42: [[7.692, 2.253, -2.337], [5.011, 9.305, -0.312], [8.369, 7.589, -0.812], [8.019, 8.301, 2.681]],
+}
+
+
+def _to_the_line(start, **params):
+    return closed_loop.run(np.array(start), REPORT_A, [(REPORT_LINE, 0.0)], safety=SafetyFilter(ARENA, **params), step_timeout=60.0)
+
+
+@pytest.mark.parametrize('seed', sorted(HELD_STARTS))
+def test_held_pair_backs_away_and_the_line_is_reached(seed):
+    r = _to_the_line(HELD_STARTS[seed])
+    assert r['reached'], r
+    assert r['closest'] >= DEFAULTS['safety_distance'], r
+    assert r['blocked'] == [], r                  # nobody held still for 5 s
+
+
+def test_without_the_escape_the_pair_stays_held():
+    r = _to_the_line(HELD_STARTS[3], escape_after=0.0)
+    assert not r['reached']
+    assert {k for _, k in r['blocked']} == {2, 3}, r
