@@ -8,11 +8,13 @@ import tempfile
 import time
 import unittest
 
+import rospkg
 import rospy
 import rostest
 import yaml
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# the formation node's own refusal cases (formation_stabilization/test/bad_configs.py)
+sys.path.insert(0, os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'test'))
 from bad_configs import default_config  # noqa: E402
 
 from formation_testbed.roslaunch_process import free_port, stop_roslaunch  # noqa: E402
