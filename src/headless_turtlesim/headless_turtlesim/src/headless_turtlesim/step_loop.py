@@ -1,0 +1,118 @@
+"""The step thread: ticks the world on the wall clock as turtlesim, or owns simulated time (/clock, pacing)."""
+import os
+import threading
+import time
+
+import rospy
+from rosgraph_msgs.msg import Clock
+
+from headless_turtlesim.kinematics import DT
+
+
+class StepLoop:
+    """The thread that ticks a World: 16 ms wall-clock ticks, or sim-time steps paced to a factor."""
+
+    def __init__(self, world, real_time_factor, stop):
+        self.world = world
+        self.factor = real_time_factor
+        self.stop = stop             # set by shutdown(); the world's handoff gives up on it too
+        self.clock_pub = None
+        if world.sim_time:
+            # Synchronous on purpose: a queued publisher hands every /clock message to a writer
+            # thread per subscriber and yields the GIL (time.sleep(0)) each time, which halved the
+            # step rate. The price: a subscriber that stops reading without disconnecting stalls
+            # the simulation once its socket buffer is full (sim time then waits for it).
+            self.clock_pub = world.internals.unqueued_publisher('/clock', Clock)
+        self.clock_msg = Clock()
+        self.thread = threading.Thread(target=self._loop, name='turtlesim_step', daemon=True)
+
+    def _loop(self):
+        # Developer aid (bench/sim_rtf.py --profile): cProfile only sees the thread it runs in.
+        prof_path = os.environ.get('HEADLESS_TURTLESIM_PROFILE')
+        if prof_path:
+            import cProfile
+            prof = cProfile.Profile()
+            prof.enable()
+        try:
+            if self.world.sim_time:
+                self._loop_sim()
+            else:
+                self._loop_wall()
+        except Exception as e:
+            if self.stop.is_set() or rospy.is_shutdown():
+                return          # publishers close under us at shutdown
+            rospy.logfatal('turtlesim step loop failed: %r' % e)
+            rospy.signal_shutdown('step loop failed')
+        finally:
+            self.world.handoff.drain()   # nobody waits forever on a request the loop will not run
+            if prof_path:
+                prof.disable()
+                prof.dump_stats(prof_path)
+
+    def _loop_wall(self):
+        # Like turtlesim's QTimer: 16 ms ticks on the wall clock, no catching up when late,
+        # and a first tick that only starts the clock.
+        world = self.world
+        next_t = time.monotonic()
+        first = True
+        while not self.stop.is_set():
+            next_t += DT
+            delay = next_t - time.monotonic()
+            if delay > 0:
+                self.stop.wait(delay)
+            elif delay < -DT:
+                next_t = time.monotonic()
+            if first:
+                first = False
+                continue
+            world.tick(time.monotonic())
+
+    def _loop_sim(self):
+        world = self.world
+        period = DT / self.factor if self.factor > 0 else 0.0
+        t0, k0 = time.monotonic(), 0
+        clock = self.clock_msg
+        pacer, set_time = world.pacer, world.internals.set_time
+        while not self.stop.is_set():
+            if pacer is not None and not pacer.may_step(world.step_count):
+                for t, why in pacer.wait(world.step_count, self._commanded_by_anyone, self.stop,
+                                         world.handoff.drain, lambda: self.clock_pub.publish(clock)):
+                    rospy.loginfo('pacing: %s for %s: stepping on without waiting for it until its next '
+                                  'command' % ('no cmd_vel for %g s of wall time' % pacer.timeout
+                                               if why == 'timeout' else 'nothing publishes cmd_vel any more',
+                                               t.name))
+                if self.stop.is_set():
+                    break
+            world.step_count += 1
+            ns = world.step_count * 16000000         # integer nanoseconds: no drift over hours
+            world.sim_now = ns * 1e-9
+            clock.clock = rospy.Time(ns // 1000000000, ns % 1000000000)
+            set_time(clock.clock)                    # our own time, without the /clock loopback
+            self.clock_pub.publish(clock)
+            world.tick(world.sim_now)
+            if period:
+                delay = t0 + (world.step_count - k0) * period - time.monotonic()
+                if delay > 0:
+                    self.stop.wait(delay)
+                elif delay < -0.5:                  # far behind (a stall): start pacing afresh
+                    t0, k0 = time.monotonic(), world.step_count
+
+    @staticmethod
+    def _commanded_by_anyone(turtle):
+        return turtle.alive and turtle.cmd_sub.get_num_connections() > 0
+
+    # -- life cycle ----------------------------------------------------------------------------
+    def start(self):
+        """Set the world up as turtlesim starts (queued requests, the canvas, the first turtles), then tick."""
+        self.world.handoff.drain()
+        self.world.clear()
+        self.world.spawn_initial()
+        self.thread.start()
+
+    def shutdown(self):
+        """Stop the step thread (called from rospy's shutdown hook)."""
+        self.stop.set()
+        if self.world.pacer is not None:
+            self.world.pacer.wake()
+        if self.thread.is_alive() and self.thread is not threading.current_thread():
+            self.thread.join(3.0)
