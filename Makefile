@@ -20,7 +20,7 @@ PYSRC   := conftest.py $(shell find $(PKGDIRS) bench tools -name '*.py' -not -pa
 OUT     := $(WS)/out
 JOBS    ?= 2
 
-.PHONY: all deps build test test-fresh unit lint rostest demo bench bags pictures picture clean
+.PHONY: all deps build test test-fresh unit lint rostest demo bench docs bags pictures picture clean
 all: build
 
 deps:
@@ -58,11 +58,16 @@ test-fresh:
 demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)
 
-# Every benchmark in bench/, one after the other, within 14 minutes (bench/run_all.py --budget):
-# bench/results.md (the README's tables) and bench/results.json (the same figures, with the date
-# and core count).
+# The benchmarks of bench/run_all.py's plan (those in its BY_HAND are run by hand), one after the
+# other, within 14 minutes (--budget): bench/results.md and bench/results.json (the same figures,
+# with the date, core count and load); then doc/benchmarks.md and the README's figures from it.
 bench: build
 	$(ROSENV); $(PY) bench/run_all.py
+	$(PY) tools/bench_doc.py
+
+# doc/benchmarks.md and the README's generated figures, again from bench/results.json.
+docs:
+	$(PY) tools/bench_doc.py
 
 # Re-record the series bags with the real nodes (rosbag_tests/bags), then redraw their pictures.
 bags: build
@@ -72,7 +77,7 @@ pictures: build
 	$(ROSENV); for b in rosbag_tests/bags/series*.bag; do rosrun rosbag_tests plot_bag $$b $${b%.bag}.png; done
 
 # rviz's view of a live square.launch (Xvfb + rviz + a screen grab): doc/rviz.png (on the way) and
-# doc/rviz_reached.png (the square reached), the README's pictures.
+# doc/rviz_reached.png (the square reached), the pictures of the README and doc/nodes.md.
 picture: build
 	$(ROSENV); $(PY) tools/rviz_picture.py --out $(WS)/doc
 
