@@ -79,6 +79,8 @@ def main():
     ap.add_argument('extra', nargs='*')
     args = ap.parse_args()
     t0 = time.monotonic()
+    meta = {'date': time.strftime('%Y-%m-%d %H:%M %Z'), 'cores': os.cpu_count(), 'load_before': os.getloadavg()[0],
+            'command': ' '.join(['/usr/bin/python3', 'bench/distributed.py'] + sys.argv[1:])}
     lines = ['| equation (1) alone, report square, 20 starts, 10 Hz | s to 1e-6: median | worst | updates per agent | not converged |',
              '|---|---:|---:|---:|---:|']
     m = model()
@@ -105,6 +107,8 @@ def main():
         result['live'] = runs
     result['markdown'] = '\n'.join(lines)
     result['wall_s'] = time.monotonic() - t0
+    meta['load_after'] = os.getloadavg()[0]
+    result['meta'] = meta
     if args.json:
         with open(args.json, 'w') as f:
             json.dump(result, f, indent=1)

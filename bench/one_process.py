@@ -157,7 +157,8 @@ def main():
                 n, name, med['processes'], med['startup_s'], med['cpu_cores'], med['peak_rss_mb'], len(runs)))
             sys.stdout.flush()
     meta = {'date': time.strftime('%Y-%m-%d %H:%M'), 'cores': os.cpu_count(), 'load': os.getloadavg(),
-            'window_s': args.window, 'rtf': args.rtf}
+            'window_s': args.window, 'rtf': args.rtf,
+            'command': ' '.join(['/usr/bin/python3', 'bench/one_process.py'] + sys.argv[1:])}
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'meta': meta, 'rows': rows}, f, indent=1)

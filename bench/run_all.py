@@ -1,16 +1,17 @@
 #!/usr/bin/env python3
-"""`make bench`: runs every benchmark in bench/ and writes bench/results.md and bench/results.json.
+"""`make bench`: runs the benchmarks of its plan and writes bench/results.md and bench/results.json.
 
 Run after `make build` and sourcing devel/setup.bash:
     /usr/bin/python3 bench/run_all.py [--seeds 6] [--budget 14] [--out bench]
 Each benchmark runs as its own process, one after the other (they would disturb each other's
 timings side by side), with --json to a temporary file; this script gathers those figures,
 with the date, the machine's core count and load, the versions and the commit, into
-results.json, and the same figures as Markdown tables into results.md (the README's tables).
+results.json, and the same figures as Markdown tables into results.md (tools/bench_doc.py then
+writes doc/benchmarks.md and the README's figures from results.json).
 Nothing here passes or fails: a benchmark that exits non-zero is recorded as such, and the
 rest still run. The time-to-formation runs stop starting new seeds when the budget (14 minutes)
-would be exceeded, and the tables say how many seeds ran. Every bench/*.py must be in PLAN, so
-that none is silently left out.
+would be exceeded, and the tables say how many seeds ran. Every bench/*.py must be in the plan
+or in BY_HAND (run by hand), so that none is silently left out.
 """
 import argparse
 import datetime
@@ -29,7 +30,8 @@ import scipy
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-# Run by hand only, for make bench's 15 minutes (the README gives each one's command and time):
+# Run by hand only, for make bench's 14 minutes (doc/measurements.md gives each one's command and
+# date; tools/bench_doc.py links their figures):
 # safety.py (200 runs of each scenario: about 12 minutes alone), one_process.py (about 17
 # minutes; the closed-loop steps below compare one process with separate ones),
 # distributed.py (live central and distributed runs seed by seed).

@@ -189,6 +189,7 @@ def main():
     # seed by seed, so that a run stopped early has about as many of each scenario
     jobs = [(n, s) for s in range(args.runs) for n in ('series1', 'series3', 'swap8') if (n, s) not in have]
     t0 = time.monotonic()
+    started, load0 = time.strftime('%Y-%m-%d %H:%M %Z'), os.getloadavg()[0]
     log = open(args.log, 'a') if args.log else None
     with Pool(args.jobs) as pool:
         for k, r in enumerate(pool.imap(one, jobs)):
@@ -204,8 +205,9 @@ def main():
                 break
     results.sort(key=lambda r: (r[0], r[1]))
     md = ['# Safety filter: %d random starts each, with and without it' % args.runs, '',
-          'Produced by `/usr/bin/python3 bench/safety.py --runs %d` (the ROS-free model of the loop, '
-          'formation_stabilization.closed_loop; filter defaults of formation_stabilization.safety).' % args.runs, '',
+          'Produced on %s (%d cores, load average %.1f at the start) by `/usr/bin/python3 bench/safety.py %s` '
+          '(the ROS-free model of the loop, formation_stabilization.closed_loop; filter defaults of '
+          'formation_stabilization.safety).' % (started, os.cpu_count(), load0, ' '.join(sys.argv[1:])), '',
           table(results, args.runs, distance)]
     cost = qp_cost()
     md += ['QP cost on the %d QPs of one swap8 run (16 variables, median %d constraints), ms per QP, median / worst:'
