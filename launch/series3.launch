@@ -11,7 +11,7 @@
   <arg name="bag" default="$(env HOME)/.ros/series3.bag" doc="where record writes"/>
   <arg name="sim" default="headless" doc="headless (owns /clock) or turtlesim (the real one, where installed; wall time)"/>
   <arg name="snapshot_path" default="$(env HOME)/.ros/series3.png" doc="where the simulator snapshot service writes its PNG"/>
-  <arg name="respawn" default="false" doc="roslaunch respawns every node that dies"/>
+  <arg name="respawn" default="false" doc="roslaunch respawns the nodes that die, but not spawn_agents and the agents launcher (required) nor the recorder"/>
   <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>
   <arg name="drop" default="0.2" doc="lossy: share of robot poses lost"/>
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>

@@ -1,5 +1,7 @@
 """The launch files: every wrapper declares formation.launch's args with the same defaults, and
-the public args of INTERFACE.md are on every launch file."""
+the public args of the workspace's interface contract are on every launch file. The contract
+(INTERFACE.md) is not in this repository: it is kept in the team's shared folder beside it;
+PUBLIC below lists the launch args it names."""
 import os
 import subprocess
 import sys
@@ -9,7 +11,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import sync_launch_args  # noqa: E402
 
-# INTERFACE.md, "Launch": the args users rely on, on every launch file
+# The interface contract's "Launch" section (outside the repository): the args users rely on,
+# on every launch file
 PUBLIC = ('seed', 'config', 'real_time_factor', 'record', 'bag', 'sim', 'safety', 'safety_distance', 'one_process',
           'distributed', 'rviz')
 
@@ -33,7 +36,7 @@ def test_every_launch_file_declares_the_public_args():
 
 
 def test_contract_defaults():
-    """INTERFACE.md: safety on by default, one_process, distributed and rviz off."""
+    """The public args' defaults: safety on, one_process, distributed and rviz off."""
     want = {'safety': 'true', 'safety_distance': '0.5', 'one_process': 'false', 'distributed': 'false',
             'rviz': 'false', 'real_time_factor': '1.0', 'record': 'false', 'sim': 'headless'}
     for path in sorted(sync_launch_args.WRAPPERS) + [sync_launch_args.FORMATION]:
