@@ -76,29 +76,34 @@ def wait_summary(wall_timeout, topic='scenario/events'):
     return (summary[0] if summary else None), (seen[-1] if seen else None)
 
 
-def configured_team(wall_timeout=60.0, topic=TOPIC):
-    """(agents, workspace) a helper node (spawn_agents, safety_filter) works for: its ``~agents``
-    and ``~workspace`` when set, else those of the formation node's latched status, waited for
-    up to ``wall_timeout`` seconds, so that the formation configuration is loaded into the
-    formation node alone. Each is None when neither comes (workspace: also when the status has
-    none)."""
-    agents = rospy.get_param('~agents') if rospy.has_param('~agents') else None
-    workspace = rospy.get_param('~workspace') if rospy.has_param('~workspace') else None
-    if agents is not None and workspace is not None:
-        return agents, workspace
+def _status(wall_timeout, topic):
+    """The formation node's latched status, waited for up to ``wall_timeout`` s, or None."""
     watcher = StatusWatcher(topic)
     try:
-        st = watcher.wait(wall_timeout=wall_timeout)
+        return watcher.wait(wall_timeout=wall_timeout)
     finally:
         watcher.close()
-    if st is not None:
-        agents = list(st.agents) if agents is None else agents
-        workspace = (list(st.workspace) or None) if workspace is None else workspace
-    return agents, workspace
 
 
 def configured_agents(wall_timeout=60.0, topic=TOPIC):
-    """The agents of configured_team: ``~agents`` when set, else the formation node's."""
+    """The agents a helper node (spawn_agents, safety_filter, team_poses) works for: its
+    ``~agents`` when set, else those of the formation node's latched status, waited for up to
+    ``wall_timeout`` seconds, so that the formation configuration is loaded into the formation
+    node alone. None when neither comes."""
     if rospy.has_param('~agents'):
         return rospy.get_param('~agents')
-    return configured_team(wall_timeout, topic)[0]
+    st = _status(wall_timeout, topic)
+    return None if st is None else list(st.agents)
+
+
+def configured_team(wall_timeout=60.0, topic=TOPIC):
+    """(agents, workspace): configured_agents' agents and the arena the same way (``~workspace``,
+    else the status's workspace, the config's). Each is None when neither comes."""
+    agents = rospy.get_param('~agents') if rospy.has_param('~agents') else None
+    workspace = rospy.get_param('~workspace') if rospy.has_param('~workspace') else None
+    if agents is None or workspace is None:
+        st = _status(wall_timeout, topic)
+        if st is not None:
+            agents = list(st.agents) if agents is None else agents
+            workspace = (list(st.workspace) or None) if workspace is None else workspace
+    return agents, workspace
