@@ -15,7 +15,6 @@ The commands the Makefile and the tests run (compilers included: catkin's CMake 
 C and C++) are checked the same way. The checks ask dpkg about this machine, so they run after
 ``tools/install-deps.sh`` (as ``make test`` does).
 """
-import ast
 import functools
 import importlib.util
 import os
@@ -27,44 +26,14 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..', '..'))
-SKIP_DIRS = {'build', 'devel', 'install', 'out', '.git', '.venv', '__pycache__'}
+from source_files import ROOT, SKIP_DIRS, imports, python_files
+
 
 # Commands run by the Makefile, the tools and the tests (not through a Python import).
 COMMANDS = ['cc', 'g++', 'cmake', 'catkin_make', 'catkin_lint', 'catkin_test_results',
             'rosrun', 'roslaunch', 'rostest', 'rosbag', 'roscore', 'rosparam', 'rosnode']
 # Modules run with ``python3 -m`` by the Makefile.
 RUN_MODULES = ['pytest', 'pyflakes']
-
-
-def _is_python(path):
-    if path.endswith('.py'):
-        return True
-    if os.path.splitext(path)[1] or not os.access(path, os.X_OK):
-        return False
-    with open(path, 'rb') as f:
-        return b'python' in f.readline()
-
-
-def python_files():
-    out = []
-    for d, dirs, files in os.walk(ROOT):
-        dirs[:] = sorted(x for x in dirs if x not in SKIP_DIRS)
-        out.extend(os.path.join(d, f) for f in sorted(files) if _is_python(os.path.join(d, f)))
-    return out
-
-
-def imports(path):
-    """Top-level names of the absolute imports of a file."""
-    with open(path) as f:
-        tree = ast.parse(f.read(), path)
-    names = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            names.update(a.name.split('.')[0] for a in node.names)
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names.add(node.module.split('.')[0])
-    return names
 
 
 def packages():

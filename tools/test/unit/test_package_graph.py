@@ -16,15 +16,14 @@ packages by their build and test dependencies and the run dependencies of those,
 cycle; ENTRY_EDGES lists the one run-time edge that points up (the design's entry point,
 ``roslaunch formation_stabilization square.launch``, brings up formation_bringup's system).
 """
-import ast
 import os
 import re
 import xml.etree.ElementTree as ET
 
 import pytest
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..', '..'))
-SKIP_DIRS = {'build', 'devel', 'install', 'out', '.git', '.venv', '__pycache__'}
+from source_files import ROOT, SKIP_DIRS, imports, is_python
+
 
 ROLE = {
     'formation_msgs': 'messages', 'turtlesim': 'messages',
@@ -75,27 +74,6 @@ def packages():
     return out
 
 
-def _is_python(path):
-    if path.endswith('.py'):
-        return True
-    if os.path.splitext(path)[1] or not os.access(path, os.X_OK):
-        return False
-    with open(path, 'rb') as f:
-        return b'python' in f.readline()
-
-
-def _imports(path):
-    with open(path) as f:
-        tree = ast.parse(f.read(), path)
-    names = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            names.update(a.name.split('.')[0] for a in node.names)
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names.add(node.module.split('.')[0])
-    return names
-
-
 def used_edges(pkgs, pkg_dir=None):
     """[(from package, to package, file, is_test)] of every use of one workspace package by another,
     found in the files under each package's directory (or under ``pkg_dir`` for one package)."""
@@ -113,8 +91,8 @@ def used_edges(pkgs, pkg_dir=None):
                     continue
                 is_test = (os.sep + 'test' + os.sep) in path[len(d):] + os.sep
                 used = set()
-                if _is_python(path):
-                    used = _imports(path)
+                if is_python(path):
+                    used = imports(path)
                 elif f.endswith(('.launch', '.test', '.xml')) and f != 'package.xml':
                     with open(path) as fh:
                         used = {a or b for a, b in LAUNCH_REF.findall(fh.read())}
