@@ -1,15 +1,24 @@
 #!/usr/bin/env python3
-"""Benchmark of the safety filter on the ROS-free model of the loop, with and without it.
+"""Benchmark of the safety filters on the ROS-free model of the loop: central, per robot, none.
 
-    /usr/bin/python3 bench/safety.py [--runs 200] [--jobs 2] [--out bench/safety.md] [--picture bench/safety.png]
-                                     [--log FILE] [--max-wall S]
+    /usr/bin/python3 bench/safety.py [--runs 200] [--runs-large 20] [--jobs 2] [--out bench/safety.md]
+                                     [--picture bench/safety.png] [--log FILE] [--max-wall S]
+                                     [--scenarios series1,series3,swap8,circle20,cross50]
 
-Scenarios (each from --runs seeded random starts, run once without and once with the filter):
+Scenarios (each from seeded random starts, run without a filter, with the central one
+(formation_safety.central: one QP over every robot) and with one filter per robot
+(formation_safety.decentralized: each robot its own share of every pair), side by side):
   series1  the report's four turtles, spawned as spawn_agents does (seed k), square then line
   series3  the same spawns, line then the line rotated 90 degrees counter-clockwise
   swap8    eight turtles on a circle of radius 3 m about the world's centre (random rotation,
            positions jittered by up to 0.1 m, random headings) that swap to the opposite side
            (config/swap8.yaml)
+  circle20 twenty turtles on a circle of radius 4.5 m, each to the opposite side (complete
+           graph); --runs-large starts
+  cross50  fifty turtles at seeded random starts (spawn_agents' placement, 1 m apart), each to
+           the point opposite the world's centre, all crossing it (a circle of fifty does not fit
+           turtlesim's world at 0.5 m: the look-ahead points' 0.8 m need a radius of 6.4 m);
+           --runs-large starts
 It writes a markdown table (--out), a picture of one swap8 crossing with and without the filter
 (--picture), and the cost per QP of cvxopt and scipy (SLSQP) on the same problems.
 --log FILE appends every finished run to FILE (one JSON line each) and skips the runs already in
@@ -33,6 +42,7 @@ ROOT = os.path.dirname(HERE)
 
 import formation_safety as safety  # noqa: E402
 from formation_safety import qp  # noqa: E402
+from formation_safety.decentralized import RobotTeam  # noqa: E402
 from formation_testbed.closed_loop import ARENA  # noqa: E402
 from formation_testbed import closed_loop  # noqa: E402
 from formation_testbed.placement import spawn_poses  # noqa: E402
@@ -49,6 +59,23 @@ def load(name):
 DEFAULT, SWAP8 = load('default.yaml'), load('swap8.yaml')
 
 
+def complete(n):
+    """The complete graph, weights 1/(n-1): weight-balanced, so the start's centroid is kept."""
+    return ((np.ones((n, n)) - np.eye(n)) / (n - 1)).tolist()
+
+
+SCENARIOS = ('series1', 'series3', 'swap8', 'circle20', 'cross50')
+LARGE = ('circle20', 'cross50')
+FILTERS = ('central', 'robot')
+TITLES = {'series1': 'series 1 (square, then line)', 'series3': 'series 3 (line, then rotated 90°)',
+          'swap8': '8 turtles swap across a circle', 'circle20': '20 turtles swap across a circle',
+          'cross50': '50 turtles cross the centre'}
+
+
+def make_filter(kind, n):
+    return safety.SafetyFilter(ARENA) if kind == 'central' else RobotTeam(ARENA, n)
+
+
 def scenario(name, seed):
     """(start poses, adjacency, steps) of one run."""
     if name in ('series1', 'series3'):
@@ -57,6 +84,16 @@ def scenario(name, seed):
         steps = ([(f['square'], 0.0), (f['line'], 0.0)] if name == 'series1'
                  else [(f['line'], 0.0), (f['line'], math.pi / 2)])
         return start, DEFAULT['adjacency'], steps
+    if name == 'circle20':
+        rng = np.random.default_rng(seed)
+        n, radius = 20, 4.5
+        ang = 2 * math.pi * np.arange(n) / n + rng.uniform(-math.pi, math.pi)
+        ring = np.column_stack((np.cos(ang), np.sin(ang))) * radius
+        start = np.column_stack((CENTER + ring + rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-math.pi, math.pi, n)))
+        return start, complete(n), [((-ring).tolist(), 0.0)]
+    if name == 'cross50':
+        start = np.array(spawn_poses(50, seed))
+        return start, complete(50), [((CENTER - start[:, :2]).tolist(), 0.0)]
     rng = np.random.default_rng(seed)
     f = SWAP8['formations']
     phi = rng.uniform(-math.pi, math.pi)
@@ -67,15 +104,16 @@ def scenario(name, seed):
 
 
 def one(job):
-    name, seed = job
+    """(scenario, seed, {'off': ..., 'central': ..., 'robot': ...}) of one start."""
+    name, seed, filters = job
     start, a, steps = scenario(name, seed)
-    off = closed_loop.run(start, a, steps)
-    filt = safety.SafetyFilter(ARENA)
-    t = time.perf_counter()
-    on = closed_loop.run(start, a, steps, safety=filt)
-    wall = time.perf_counter() - t
     keys = ('reached', 'time', 'closest', 'wall', 'blocked', 'stopped', 'qps')
-    return name, seed, {k: off[k] for k in keys}, dict({k: on[k] for k in keys}, cpu=wall)
+    out = {'off': {k: v for k, v in closed_loop.run(start, a, steps).items() if k in keys}}
+    for kind in filters:
+        t = time.perf_counter()
+        r = closed_loop.run(start, a, steps, safety=make_filter(kind, len(start)))
+        out[kind] = dict({k: r[k] for k in keys}, cpu=time.perf_counter() - t)
+    return name, seed, out
 
 
 def fmt(values, f='%.2f'):
@@ -83,38 +121,38 @@ def fmt(values, f='%.2f'):
     return (f + ' / ' + f) % (v.min(), np.median(v)) if len(v) else '-'
 
 
-def table(results, runs, distance):
-    rows = ['| | series 1 (square, then line) | series 3 (line, then rotated 90°) | 8 turtles swap across a circle |',
-            '|---|---|---|---|']
-    names = ('series1', 'series3', 'swap8')
+def table(results, names, distance):
+    """Markdown: a column per scenario, for each filter a block of rows."""
+    rows = ['| | %s |' % ' | '.join(TITLES[n] for n in names), '|---|%s' % ('---|' * len(names))]
     by = {n: [r for r in results if r[0] == n] for n in names}
 
     def row(label, fn):
-        rows.append('| %s | %s |' % (label, ' | '.join(fn(by[n]) for n in names)))
-    row('closest approach without the filter, min / median (m)', lambda rs: fmt([r[2]['closest'] for r in rs]))
-    row('closest approach with the filter, min / median (m)', lambda rs: fmt([r[3]['closest'] for r in rs]))
-    row('runs closer than %.2f m without / with' % distance, lambda rs: '%d / **%d**' % (
-        sum(r[2]['closest'] < distance for r in rs), sum(r[3]['closest'] < distance for r in rs)))
-    row('runs closer than 0.36 m (a TurtleBot 2) without / with', lambda rs: '%d / %d' % (
-        sum(r[2]['closest'] < 0.36 for r in rs), sum(r[3]['closest'] < 0.36 for r in rs)))
-    row('closest approach to a wall with the filter, min (m)', lambda rs: '%.2f' % min(r[3]['wall'] for r in rs))
-    row('deadlocks (a turtle held still %g s while it wants to move) with' % 5.0,
-        lambda rs: '**%d**' % sum(bool(r[3]['blocked']) for r in rs))
-    row('runs with an infeasible QP (a turtle stopped) with', lambda rs: '%d' % sum(r[3]['stopped'] > 0 for r in rs))
-    row('formation not reached (120 s a step) without / with', lambda rs: '%d / **%d**' % (
-        sum(not r[2]['reached'] for r in rs), sum(not r[3]['reached'] for r in rs)))
+        rows.append('| %s | %s |' % (label, ' | '.join(fn(by[n]) if by[n] else '-' for n in names)))
+    row('starts', lambda rs: '%d' % len(rs))
+    row('without a filter: closest approach, min / median (m)', lambda rs: fmt([r[2]['off']['closest'] for r in rs]))
+    row('without: runs closer than %.2f m' % distance, lambda rs: '%d' % sum(r[2]['off']['closest'] < distance for r in rs))
+    row('without: time to formation, median (s simulated)', lambda rs: '%.1f' % np.median([r[2]['off']['time'] for r in rs]))
+    for kind in FILTERS:
+        def has(rs, kind=kind):
+            return [r for r in rs if kind in r[2]]
 
-    def ratio(rs):
-        q = [r[3]['time'] / r[2]['time'] for r in rs if r[2]['reached'] and r[3]['reached']]
-        return '**%.2f** / %.2f' % (np.median(q), max(q)) if q else '-'
-    row('time to formation with / without the filter, median / worst', ratio)
-    row('time to formation without, median (s simulated)', lambda rs: '%.1f' % np.median([r[2]['time'] for r in rs]))
-    row('QPs solved per run with the filter, median', lambda rs: '%d' % np.median([r[3]['qps'] for r in rs]))
-    counts = ', '.join('%d of %s' % (len(by[n]), n) for n in names)
-    done = set(len(by[n]) for n in names)
-    if done == {runs}:
-        return '\n'.join(rows) + '\n\n%d runs of each, seeds 0-%d.\n' % (runs, runs - 1)
-    return '\n'.join(rows) + '\n\nRuns done: %s (of %d asked for each; seeds from 0 up).\n' % (counts, runs)
+        def ratio(rs, kind=kind):
+            q = [r[2][kind]['time'] / r[2]['off']['time'] for r in has(rs) if r[2]['off']['reached'] and r[2][kind]['reached']]
+            return '**%.2f** / %.2f' % (np.median(q), max(q)) if q else '-'
+        label = {'central': '**central**', 'robot': '**per robot**'}[kind]
+        row('%s: closest approach, min / median (m)' % label, lambda rs, kind=kind: fmt([r[2][kind]['closest'] for r in has(rs)]))
+        row('%s: runs closer than %.2f m' % (label, distance), lambda rs, kind=kind: '**%d**' % sum(
+            r[2][kind]['closest'] < distance for r in has(rs)))
+        row('%s: closest approach to a wall, min (m)' % label, lambda rs, kind=kind: '%.2f' % min(
+            [r[2][kind]['wall'] for r in has(rs)] or [math.nan]))
+        row('%s: deadlocks (held still 5 s while it wants to move)' % label, lambda rs, kind=kind: '**%d**' % sum(
+            bool(r[2][kind]['blocked']) for r in has(rs)))
+        row('%s: not reached (120 s a step)' % label, lambda rs, kind=kind: '**%d** (without: %d)' % (
+            sum(not r[2][kind]['reached'] for r in has(rs)), sum(not r[2]['off']['reached'] for r in has(rs))))
+        row('%s: time to formation over the unfiltered, median / worst' % label, ratio)
+        row('%s: CPU per run, median (s)' % label, lambda rs, kind=kind: '%.1f' % np.median(
+            [r[2][kind]['cpu'] for r in has(rs)] or [math.nan]))
+    return '\n'.join(rows) + '\n'
 
 
 def qp_cost(seed=0):
@@ -146,8 +184,9 @@ def picture(path, seed, distance):
     import matplotlib.pyplot as plt
     from headless_turtlesim.kinematics import WORLD
     start, a, steps = scenario('swap8', seed)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 5.6))
-    for ax, filt, title in ((axes[0], None, 'without the filter'), (axes[1], safety.SafetyFilter(ARENA), 'with the filter')):
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5.6))
+    for ax, filt, title in ((axes[0], None, 'without a filter'), (axes[1], safety.SafetyFilter(ARENA), 'central filter'),
+                            (axes[2], RobotTeam(ARENA, len(start)), 'a filter per robot')):
         r = closed_loop.run(start, a, steps, safety=filt, record=True)
         traj = r['trajectory']
         colors = plt.cm.tab10(np.arange(traj.shape[1]) % 10)
@@ -181,16 +220,23 @@ def main():
     ap.add_argument('--picture', default=os.path.join(HERE, 'safety.png'))
     ap.add_argument('--log', help='append finished runs here (JSON lines) and skip those already in it')
     ap.add_argument('--max-wall', type=float, default=math.inf, help='s after which no run is started')
+    ap.add_argument('--runs-large', type=int, default=20, help='starts of circle20 and cross50')
+    ap.add_argument('--scenarios', default=','.join(SCENARIOS))
+    ap.add_argument('--filters', default=','.join(FILTERS))
     args = ap.parse_args()
+    names = [n for n in args.scenarios.split(',') if n]
+    filters = tuple(f for f in args.filters.split(',') if f)
     distance = safety.DEFAULTS['safety_distance']
     results = []
     if args.log and os.path.exists(args.log):
         with open(args.log) as f:
             results = [tuple(json.loads(line)) for line in f if line.strip()]
-        results = [r for r in results if r[1] < args.runs]
+        results = [r for r in results if isinstance(r[2], dict) and 'off' in r[2] and r[0] in names
+                   and r[1] < (args.runs_large if r[0] in LARGE else args.runs)]
     have = {(r[0], r[1]) for r in results}
     # seed by seed, so that a run stopped early has about as many of each scenario
-    jobs = [(n, s) for s in range(args.runs) for n in ('series1', 'series3', 'swap8') if (n, s) not in have]
+    jobs = [(n, s, filters) for s in range(max(args.runs, args.runs_large)) for n in names
+            if s < (args.runs_large if n in LARGE else args.runs) and (n, s) not in have]
     t0 = time.monotonic()
     started, load0 = time.strftime('%Y-%m-%d %H:%M %Z'), os.getloadavg()[0]
     log = open(args.log, 'a') if args.log else None
@@ -207,18 +253,20 @@ def main():
                 pool.terminate()
                 break
     results.sort(key=lambda r: (r[0], r[1]))
-    md = ['# Safety filter: %d random starts each, with and without it' % args.runs, '',
+    md = ['# Safety filters: central and per robot, from the same random starts, and none', '',
           'Produced on %s (%d cores, load average %.1f at the start) by `/usr/bin/python3 bench/safety.py %s` '
           '(the ROS-free model of the loop, formation_testbed.closed_loop; filter defaults of '
-          'formation_safety.defaults).' % (started, os.cpu_count(), load0, ' '.join(sys.argv[1:])), '',
-          table(results, args.runs, distance)]
+          'formation_safety.defaults; each row from the runs done, the starts row says how many).'
+          % (started, os.cpu_count(), load0, ' '.join(sys.argv[1:])), '',
+          table(results, names, distance)]
     cost = qp_cost()
     md += ['QP cost on the %d QPs of one swap8 run (16 variables, median %d constraints), ms per QP, median / worst:'
            % (cost['cvxopt'][2], cost['cvxopt'][3]), '']
     md += ['- %s: %.2f / %.2f' % (name, c[0], c[1]) for name, c in sorted(cost.items())]
-    bad = [(r[0], r[1]) for r in results if r[3]['closest'] < distance or r[3]['blocked'] or not r[3]['reached']]
-    md += ['', 'Runs that missed an aim with the filter: %s' % (', '.join('%s seed %d' % b for b in bad) or 'none')]
-    off = sorted((r[2]['closest'], r[1]) for r in results if r[0] == 'series1')
+    bad = ['%s seed %d (%s)' % (r[0], r[1], kind) for r in results for kind in filters if kind in r[2]
+           and (r[2][kind]['closest'] < distance or r[2][kind]['blocked'] or not r[2][kind]['reached'])]
+    md += ['', 'Runs that missed an aim with a filter: %s' % (', '.join(bad) or 'none')]
+    off = sorted((r[2]['off']['closest'], r[1]) for r in results if r[0] == 'series1')
     md += ['', 'series 1 seeds that come closest without the filter: %s'
            % ', '.join('%d (%.3f m)' % (s, d) for d, s in off[:5])]
     md += ['', 'Wall time: %.0f s with %d processes%s.' % (time.monotonic() - t0, args.jobs,

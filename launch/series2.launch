@@ -15,7 +15,7 @@
   <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>
   <arg name="drop" default="0.2" doc="lossy: share of robot poses lost"/>
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
-  <arg name="safety" default="true" doc="the safety_filter between every controller and its robot (false: the report's system exactly)"/>
+  <arg name="safety" default="robot" doc="robot: a safety filter per robot beside its controller (true: the same); central: one filter for all; false: none, the report's system exactly"/>
   <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>
   <arg name="distributed" default="false" doc="one formation_agent per robot (its row of the config only) and the formation_coordinator, no central formation node"/>
   <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>

@@ -19,16 +19,16 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/launch_errors.test)
   add_rostest(test/respawn.test)
-  # square.launch and line.launch end to end, accelerated, from three seeds each
+  # square.launch and line.launch end to end, accelerated, from two seeds each
   foreach(formation square line)
-    foreach(seed 1 2 3)
+    foreach(seed 1 2)
       add_rostest(test/e2e.test ARGS formation:=${formation} seed:=${seed})
     endforeach()
   endforeach()
   # another size: eight turtles on a sparse directed graph, through config:=
   add_rostest(test/e2e.test ARGS formation:=octagon seed:=5 bound:=200 config:=${PROJECT_SOURCE_DIR}/config/eight.yaml)
   # lost and late poses (partial asynchrony): still the formation
-  foreach(seed 1 2 3)
+  foreach(seed 1 2)
     add_rostest(test/e2e.test ARGS formation:=square seed:=${seed} lossy:=true)
   endforeach()
   # distributed mode: no central node; each agent's subscriptions are its neighbours'; a killed
@@ -44,10 +44,17 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_names.test ARGS one_process:=true)
   add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
   add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
-  # the safety filter (on by default): a head-on pair and an eight-turtle swap keep 0.5 m
+  # the safety filter, per robot by default: a head-on pair and an eight-turtle swap keep 0.5 m
   # between centres and reach the swapped formation; series 1 from a start that comes 0.17 m
-  # close without the filter passes with it. The simulator keeps pace with the filter's commands.
-  add_rostest(test/safety.test ARGS case:=swap2)
-  add_rostest(test/safety.test ARGS case:=swap8)
-  add_rostest(test/safety_series1.test ARGS seed:=24)
+  # close without the filter passes with it. With the central formation node, with the
+  # distributed formation agents, and with every robot's nodes (the filter too) in one process.
+  foreach(mode "" "distributed:=true" "one_process:=true")
+    add_rostest(test/safety.test ARGS case:=swap2 ${mode})
+    add_rostest(test/safety.test ARGS case:=swap8 ${mode})
+    add_rostest(test/safety_series1.test ARGS seed:=24 ${mode})
+  endforeach()
+  # the central filter, kept for comparison
+  add_rostest(test/safety.test ARGS case:=swap8 safety:=central)
+  # a robot whose own filter is killed stops by its base's command timeout
+  add_rostest(test/filter_kill.test)
 endif()

@@ -16,6 +16,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>formation_msgs</exec_depend>     <!-- TeamPoses -->
   <exec_depend>formation_common</exec_depend>   <!-- parameter checks, the tick, quaternion -> yaw, the agents -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-cvxopt</exec_depend>

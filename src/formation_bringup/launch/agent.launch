@@ -2,8 +2,10 @@
   <!-- The robot-side nodes of one agent, in its namespace: pose_conv turns the simulator's (or
        the localization's) pose into robot_pose, first_turn_then_move drives to the goal.
        lossy:=true puts a lossy_relay between pose_conv and robot_pose's subscribers;
-       safety:=true makes the controller publish cmd_vel_wanted, which the central safety_filter
-       turns into cmd_vel (formation.launch starts it).
+       safety:=robot (or true) puts this robot's own safety filter between its controller
+       (cmd_vel_wanted) and cmd_vel, its neighbours from /team_poses; safety:=central makes the
+       controller publish cmd_vel_wanted, which the central safety_filter turns into cmd_vel
+       (formation.launch starts it).
        distributed:=true adds this agent's formation_agent, which computes its own goal from its
        neighbours' robot_pose; agent_params (YAML: neighbours, h, rate, ... of this agent only)
        configures it (launch_agents cuts it out of the config).
@@ -16,7 +18,12 @@
   <arg name="drop" default="0.2"/>
   <arg name="max_delay" default="0.3"/>
   <arg name="seed" default="0"/>
-  <arg name="safety" default="false"/>
+  <arg name="safety" default="false"/>   <!-- robot (or true) | central | false -->
+  <arg name="safety_mode" value="$(eval 'robot' if str(arg('safety')).lower() in ('true', '1', 'robot') else ('false' if str(arg('safety')).lower() in ('false', '0') else str(arg('safety'))))"/>
+  <arg name="robot_safety" value="$(eval str(arg('safety')).lower() in ('true', '1', 'robot'))"/>
+  <arg name="central_safety" value="$(eval str(arg('safety')).lower() == 'central')"/>
+  <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>
+  <arg name="safety_distance" default="0.5"/>
   <arg name="distributed" default="false"/>
   <arg name="agent_params" default="{}"/>
   <arg name="jitter" default="0.0"/>      <!-- the agent's period is 1/rate times U(1 - jitter, 1 + jitter) -->
@@ -38,8 +45,17 @@
     </node>
     <node if="$(arg separate)" pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
           respawn="$(arg respawn)">
-      <remap if="$(arg safety)" from="cmd_vel" to="cmd_vel_wanted"/>
+      <remap if="$(arg any_safety)" from="cmd_vel" to="cmd_vel_wanted"/>
     </node>
+    <node if="$(eval arg('robot_safety') and not arg('one_process'))" pkg="formation_safety"
+          type="robot_safety_filter" name="safety_filter" respawn="$(arg respawn)">
+      <remap from="team_poses" to="/team_poses"/>
+    </node>
+    <!-- the robot's filter's parameters, read by the node above or, one_process:=true, by robot_nodes -->
+    <group if="$(arg robot_safety)" ns="safety_filter">
+      <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+      <param name="safety_distance" value="$(arg safety_distance)"/>
+    </group>
     <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
           respawn="$(arg respawn)">
       <remap from="active_formation" to="$(arg coordinator)/active_formation"/>

@@ -15,7 +15,11 @@
   <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>        <!-- drop and delay robot poses (lossy_relay) -->
   <arg name="drop" default="0.2" doc="lossy: share of robot poses lost"/>
   <arg name="max_delay" default="0.3" doc="lossy: largest delay of a robot pose, s"/>
-  <arg name="safety" default="true" doc="the safety_filter between every controller and its robot (false: the report's system exactly)"/>           <!-- safety_filter between every controller and its robot -->
+  <arg name="safety" default="robot" doc="robot: a safety filter per robot beside its controller (true: the same); central: one filter for all; false: none, the report's system exactly"/>
+  <arg name="safety_mode" value="$(eval 'robot' if str(arg('safety')).lower() in ('true', '1', 'robot') else ('false' if str(arg('safety')).lower() in ('false', '0') else str(arg('safety'))))"/>
+  <arg name="robot_safety" value="$(eval str(arg('safety')).lower() in ('true', '1', 'robot'))"/>
+  <arg name="central_safety" value="$(eval str(arg('safety')).lower() == 'central')"/>
+  <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>   <!-- robot | central | false (launch_agents refuses any other) -->
   <arg name="safety_distance" default="0.5" doc="m the safety filter keeps between any two robot centres"/>   <!-- m between centres (formation_safety.safety.DEFAULTS) -->
   <arg name="distributed" default="false" doc="one formation_agent per robot (its row of the config only) and the formation_coordinator, no central formation node"/>
   <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
@@ -37,6 +41,8 @@
     <!-- keep pace with the drivers: no step more than one control period (the controllers' and
          the safety filter's 20 Hz) past any driven turtle's last cmd_vel -->
     <param name="pace" value="0.05"/>
+    <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours -->
+    <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') else 0.0)"/>
   </node>
   <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
         output="screen" respawn="$(arg respawn)" required="$(arg required)"/>
@@ -58,13 +64,19 @@
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
   </node>
 
-  <!-- safety:=true: the controllers publish cmd_vel_wanted (agent.launch); this node keeps every
-       pair safety_distance apart and clear of the walls, and publishes cmd_vel. -->
-  <node if="$(arg safety)" pkg="formation_safety" type="safety_filter" name="safety_filter"
+  <!-- safety:=central: the controllers publish cmd_vel_wanted (agent.launch); this node keeps every
+       pair safety_distance apart and clear of the walls, and publishes cmd_vel. (safety:=robot:
+       each robot's own filter, agent.launch.) -->
+  <node if="$(arg central_safety)" pkg="formation_safety" type="safety_filter" name="safety_filter"
         output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <!-- the agents and the arena come from the formation node's ~status -->
     <param name="safety_distance" value="$(arg safety_distance)"/>
   </node>
+
+  <!-- safety:=robot with a simulator that has no team_poses of its own (sim:=turtlesim): every
+       robot_pose gathered into one message -->
+  <node if="$(eval arg('robot_safety') and arg('sim') != 'headless')" pkg="formation_safety"
+        type="team_poses" name="team_poses" output="screen" respawn="$(arg respawn)"/>
 
   <!-- the agents come from the formation node's ~status -->
   <node pkg="formation_testbed" type="spawn_agents" name="spawn_agents" output="screen" required="true">
@@ -76,17 +88,17 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) workspace:='$(arg workspace)'"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) workspace:='$(arg workspace)'"/>
 
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"
         output="screen" respawn="$(arg respawn)">
     <!-- the config and state are the formation node's (its parameters and ~status) -->
-    <param if="$(arg safety)" name="safety_distance" value="$(arg safety_distance)"/>  <!-- circles -->
+    <param if="$(arg any_safety)" name="safety_distance" value="$(arg safety_distance)"/>  <!-- circles -->
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" respawn="$(arg respawn)"
         args="-d $(find formation_bringup)/rviz/formation.rviz"/>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
-        args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/scenario/events'"/>
+        args="--lz4 -O $(arg bag) -e '/[^/]+/(pose|robot_pose|goal|cmd_vel|cmd_vel_wanted)|/formation_stabilization/shape_error|/safety_filter/closest_approach|/[^/]+/safety_filter/closest|/scenario/events'"/>
 </launch>

@@ -5,7 +5,9 @@
        neighbours:="{turtle1: 0.333, turtle2: 0.333, turtle3: 0.333}") or from an including
        <group ns="turtle0"> (machines.launch). The robot knows only its own row of the config:
        its neighbours and their weights, h and its timing; the formation itself comes from the
-       coordinator's latched active_formation. -->
+       coordinator's latched active_formation. safety:=robot (the default) puts the robot's own
+       safety filter between its controller and its base, its neighbours from /team_poses (the
+       lab's localization, or formation_safety's team_poses node, publishes it). -->
   <arg name="neighbours"/>                           <!-- YAML map {name: a_ij > 0}: this robot's row of A -->
   <arg name="agent" default=""/>                     <!-- default: the last part of the namespace -->
   <arg name="h" default="0.25"/>
@@ -19,6 +21,12 @@
   <!-- the arena [xmin, ymin, xmax, ymax], m: the config's workspace (agent_params prints it);
        the default is turtlesim's world, the simulator's arena -->
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]"/>
+  <arg name="safety" default="robot"/>   <!-- robot (or true): this robot's own filter; central or false: none here -->
+  <arg name="safety_mode" value="$(eval 'robot' if str(arg('safety')).lower() in ('true', '1', 'robot') else ('false' if str(arg('safety')).lower() in ('false', '0') else str(arg('safety'))))"/>
+  <arg name="robot_safety" value="$(eval str(arg('safety')).lower() in ('true', '1', 'robot'))"/>
+  <arg name="central_safety" value="$(eval str(arg('safety')).lower() == 'central')"/>
+  <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>
+  <arg name="safety_distance" default="0.5"/>
   <node if="$(arg pose_conv)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
@@ -27,6 +35,14 @@
     <param name="frame_id" value="$(arg frame_id)"/>
     <!-- a goal beyond the arena is not followed -->
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <remap if="$(arg any_safety)" from="cmd_vel" to="cmd_vel_wanted"/>
+  </node>
+  <node if="$(arg robot_safety)" pkg="formation_safety" type="robot_safety_filter"
+        name="safety_filter" respawn="$(arg respawn)">
+    <remap from="team_poses" to="/team_poses"/>
+    <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <param name="safety_distance" value="$(arg safety_distance)"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
   </node>
   <node pkg="formation_stabilization" type="formation_agent" name="formation_agent" respawn="$(arg respawn)">
     <remap from="active_formation" to="$(arg coordinator)/active_formation"/>

@@ -6,12 +6,17 @@
   <arg name="agents"/>                    <!-- YAML list of agent names -->
   <arg name="respawn" default="false"/>
   <arg name="lossy" default="false"/>     <!-- pose_conv publishes robot_pose_sent, as in agent.launch -->
-  <arg name="safety" default="false"/>    <!-- the controllers publish cmd_vel_wanted, as in agent.launch -->
+  <arg name="safety" default="false"/>    <!-- robot | central | false: the controllers publish cmd_vel_wanted unless false, as in agent.launch; robot: each agent's own filter in this process -->
+  <arg name="safety_mode" value="$(eval 'robot' if str(arg('safety')).lower() in ('true', '1', 'robot') else ('false' if str(arg('safety')).lower() in ('false', '0') else str(arg('safety'))))"/>
+  <arg name="robot_safety" value="$(eval str(arg('safety')).lower() in ('true', '1', 'robot'))"/>
+  <arg name="central_safety" value="$(eval str(arg('safety')).lower() == 'central')"/>
+  <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>
   <arg name="tick" default=""/>   <!-- shared | per_agent (formation_bringup.robot_nodes); empty: leave ~tick as it is (shared) -->
   <node pkg="formation_bringup" type="robot_nodes" name="robot_nodes" respawn="$(arg respawn)">
     <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
     <rosparam if="$(arg lossy)" param="pose_conv_remap">{robot_pose: robot_pose_sent}</rosparam>
-    <rosparam if="$(arg safety)" param="first_turn_then_move_remap">{cmd_vel: cmd_vel_wanted}</rosparam>
+    <rosparam if="$(arg any_safety)" param="first_turn_then_move_remap">{cmd_vel: cmd_vel_wanted}</rosparam>
+    <param name="safety" value="$(arg safety_mode)"/>
     <param if="$(eval tick != '')" name="tick" value="$(arg tick)"/>
   </node>
 </launch>

@@ -21,23 +21,33 @@ from headless_turtlesim.kinematics import WORLD
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 
 
-def expected(lossy, safety, handed_over=False):
+def expected(lossy, safety, handed_over=False, one_process=False):
     """What the separate nodes of an agent publish (pub), subscribe (sub) and offer (srv), relative
-    to the agent's namespace, with agent.launch's remaps for lossy:=true and safety:=true.
-    ``handed_over``: robot_nodes passes pose_conv's robot pose to the controller in-process
-    (~intra_process, when nothing sits between them), so nothing subscribes robot_pose there."""
+    to the agent's namespace, with agent.launch's remaps for lossy:=true and safety:=true (the
+    robot's own safety filter: the controller publishes cmd_vel_wanted, the filter cmd_vel).
+    ``handed_over``: robot_nodes passes pose_conv's robot pose to the controller and the filter
+    in-process (~intra_process, when nothing sits between them), so nothing subscribes
+    robot_pose there; the controller's command reaches the filter in-process in one process
+    always, so nothing subscribes cmd_vel_wanted there."""
     out = {('sub', 'pose'), ('pub', 'robot_pose_sent' if lossy else 'robot_pose'), ('sub', 'robot_pose'),
            ('sub', 'goal'), ('pub', 'cmd_vel_wanted' if safety else 'cmd_vel'),
            ('srv', 'first_turn_then_move/set_enabled')}
+    if safety:
+        out |= {('pub', 'cmd_vel'), ('pub', 'safety_filter/closest'), ('pub', 'safety_filter/blocked')}
+        if not one_process:
+            out.add(('sub', 'cmd_vel_wanted'))
     if handed_over:
         out.discard(('sub', 'robot_pose'))
     return out
 
 
+SEPARATE = ('pose_conv', 'first_turn_then_move', 'safety_filter')   # the robot side's separate nodes
+
+
 def robot_side(node, agent, one_process):
     if one_process:
         return node == '/robot_nodes'
-    return node in ('/%s/pose_conv' % agent, '/%s/first_turn_then_move' % agent)
+    return node in ['/%s/%s' % (agent, n) for n in SEPARATE]
 
 
 class RobotNames(unittest.TestCase):
@@ -45,7 +55,8 @@ class RobotNames(unittest.TestCase):
     def setUpClass(cls):
         cls.one_process = rospy.get_param('~one_process')
         lossy = rospy.get_param('~lossy')
-        cls.expected = expected(lossy, rospy.get_param('~safety'), cls.one_process and not lossy)
+        cls.safety = rospy.get_param('~safety')   # true: each robot's own filter (safety:=robot)
+        cls.expected = expected(lossy, cls.safety, cls.one_process and not lossy, cls.one_process)
         cls.cmd_vel = 'cmd_vel_wanted' if rospy.get_param('~safety') else 'cmd_vel'   # the controllers' output
         cls.deadline = time.monotonic() + rospy.get_param('~wall_limit', 240.0)
         cls.master = rosgraph.Master(rospy.get_name())
@@ -86,14 +97,14 @@ class RobotNames(unittest.TestCase):
         for a in AGENTS:
             self.assertEqual(got[a], self.expected, a)
         expected_holders = ({'/robot_nodes'} if self.one_process else
-                            {'/%s/%s' % (a, n) for a in AGENTS for n in ('pose_conv', 'first_turn_then_move')})
+                            {'/%s/%s' % (a, n) for a in AGENTS for n in SEPARATE[:3 if self.safety else 2]})
         self.assertEqual(holders, expected_holders)
         # and, one process or not, nothing else of the robot side is registered
         all_nodes = set()
         for entries in self.master.getSystemState():
             for _, nodes in entries:
                 all_nodes.update(nodes)
-        separate = {n for n in all_nodes if n.endswith('/pose_conv') or n.endswith('/first_turn_then_move')}
+        separate = {n for n in all_nodes if n.endswith(tuple('/' + s for s in SEPARATE))}
         self.assertEqual(separate, set() if self.one_process else expected_holders)
         self.assertEqual('/robot_nodes' in all_nodes, self.one_process)
         tf_pubs = [nodes for name, nodes in self.master.getSystemState()[0] if name == '/tf']

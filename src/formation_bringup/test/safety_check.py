@@ -48,7 +48,13 @@ class Safety(unittest.TestCase):
         self.assertIsNotNone(st, 'no status of the formation node')
         closest = Closest(st.agents)
         reported = []
-        rospy.Subscriber('/safety_filter/closest_approach', Float64, lambda m: reported.append(m.data))
+        mode = str(rospy.get_param('~safety', 'robot')).lower()
+        mode = {'true': 'robot', '1': 'robot', '0': 'false'}.get(mode, mode)
+        # what the filters report: the central one the closest pair, each robot's its nearest neighbour
+        topics = {'central': ['/safety_filter/closest_approach'],
+                  'robot': ['/%s/safety_filter/closest' % a for a in st.agents]}.get(mode, [])
+        for topic in topics:
+            rospy.Subscriber(topic, Float64, lambda m: reported.append(m.data))
         if rospy.get_param('~mode') == 'switch':
             wait_formation(self, st.formation, wall_limit)
             before = closest.closest[0]
@@ -71,8 +77,8 @@ class Safety(unittest.TestCase):
         self.assertIsNotNone(closest.closest[1], 'no two turtles\' poses seen')
         self.assertGreaterEqual(closest.closest[0], distance, 'turtles %s came %.3f m close (< %.2f m)'
                                 % (closest.closest[1], closest.closest[0], distance))
-        if rospy.get_param('~safety', True):
-            self.assertTrue(reported, 'no /safety_filter/closest_approach published')
+        if topics:
+            self.assertTrue(reported, 'none of %s published (safety:=%s)' % (', '.join(topics), mode))
 
 
 if __name__ == '__main__':

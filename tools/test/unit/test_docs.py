@@ -157,12 +157,14 @@ def normal(name):
 
 def topic_documented(kind, name, documented):
     """A name the code writes matches the doc's name for it: the same, or the doc's ends with it
-    (the code gives a relative name that the doc shows resolved, /<agent>/robot_pose)."""
+    (the code gives a relative name that the doc shows resolved, /<agent>/robot_pose, or a
+    computed prefix and a name, <>closest, that the doc shows as /<agent>/safety_filter/closest)."""
     name = normal(name)
     for k, d in documented:
         if k != kind:
             continue
-        if d == name or d.endswith('/' + name) or (name.startswith('<>/') and d.endswith(name[2:])):
+        if d == name or d.endswith('/' + name) or (name.startswith('<>/') and d.endswith(name[2:])) \
+                or (name.startswith('<>') and d.endswith('/' + name[2:])):
             return True
     return False
 

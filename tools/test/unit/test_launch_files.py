@@ -36,8 +36,8 @@ def test_every_launch_file_declares_the_public_args():
 
 
 def test_contract_defaults():
-    """The public args' defaults: safety on, one_process, distributed and rviz off."""
-    want = {'safety': 'true', 'safety_distance': '0.5', 'one_process': 'false', 'distributed': 'false',
+    """The public args' defaults: safety per robot, one_process, distributed and rviz off."""
+    want = {'safety': 'robot', 'safety_distance': '0.5', 'one_process': 'false', 'distributed': 'false',
             'rviz': 'false', 'real_time_factor': '1.0', 'record': 'false', 'sim': 'headless'}
     for path in sorted(sync_launch_args.WRAPPERS) + [sync_launch_args.FORMATION]:
         got = declared(path)

@@ -30,11 +30,12 @@ class FirstTurnThenMoveNode(object):
     (``/turtle2/goal``, ``/turtle2/first_turn_then_move/set_enabled``) and a ``label`` naming
     the agent. tick() is called by the owner's loop (run_ticks). ``local_pose``: the robot pose
     comes from a pose_conv in this process, which calls on_pose itself (robot_nodes): no
-    subscription to robot_pose then.
+    subscription to robot_pose then. ``on_command``: a callable(v, w) that gets every command
+    too, in this process (robot_nodes hands it to the robot's safety filter without a hop).
     """
 
     def __init__(self, controller, frame_id, timeout, workspace=None, topics=None,
-                 service='~set_enabled', label='first_turn_then_move', local_pose=False):
+                 service='~set_enabled', label='first_turn_then_move', local_pose=False, on_command=None):
         names = dict(robot_pose='robot_pose', goal='goal', cmd_vel='cmd_vel')
         names.update(topics or {})
         self.controller = controller
@@ -50,6 +51,7 @@ class FirstTurnThenMoveNode(object):
         if not local_pose:
             self.subs[POSE] = rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1)
         self.enabled = True
+        self.on_command = on_command
         self.service = rospy.Service(service, SetBool, self.on_set_enabled)
 
     def _warn_throttled(self, key, text):
@@ -142,6 +144,8 @@ class FirstTurnThenMoveNode(object):
         cmd = Twist()
         cmd.linear.x, cmd.angular.z = v, w
         self.pub.publish(cmd)
+        if self.on_command is not None:
+            self.on_command(v, w)
 
 
 def read_params():

@@ -25,6 +25,7 @@ from formation_common import params as checks
 from formation_stabilization import config, distributed
 
 SIMULATORS = ('headless', 'turtlesim')
+SAFETY = ('robot', 'central', 'false', 'true', '1', '0')   # safety:= as the launch files read it
 
 
 def agent_params_args(cfg):
@@ -103,6 +104,10 @@ def main(argv=None):
             sys.stderr.write('launch_agents: argument %r is not name:=value\n' % a)
             sys.exit(2)
         args.append(tuple(a.split(':=', 1)))
+    safety = dict(args).get('safety', 'false')
+    if safety.lower() not in SAFETY:
+        sys.stderr.write('launch_agents: unknown safety:=%s (known: robot, central, false; true is robot)\n' % safety)
+        sys.exit(2)
     # the arena: the config's workspace, else the workspace:= given (the simulator's world)
     if cfg.get('workspace') is not None:
         reason = checks.workspace(cfg['workspace'])

@@ -13,16 +13,29 @@ with the names the separate node would have in the agent's namespace
     pub  /<agent>/cmd_vel     geometry_msgs/Twist           (first_turn_then_move)
     srv  /<agent>/first_turn_then_move/set_enabled  std_srvs/SetBool
 
+and with ``~safety`` 'robot' its own safety filter, a
+``formation_safety.robot_filter_node.RobotFilterNode`` with the separate robot_safety_filter's
+names (``/<agent>/safety_filter``): the controller hands it every command in-process (no
+message hop between the two; cmd_vel_wanted is still published), pose_conv its robot pose:
+
+    sub  /team_poses          formation_msgs/TeamPoses     (the neighbours)
+    pub  /<agent>/cmd_vel     geometry_msgs/Twist          (the filtered command)
+    pub  /<agent>/safety_filter/closest, /<agent>/safety_filter/blocked
+
 Each agent's parameters are read where the separate nodes read theirs:
 ``/<agent>/pose_conv/{frame_id,child_frame_id,publish_tf}`` and
-``/<agent>/first_turn_then_move/{rate,timeout,frame_id,max_linear,...,workspace}`` (see those
-nodes). A bad one is fatal: logfatal naming it (the full name), exit 1.
+``/<agent>/first_turn_then_move/{rate,timeout,frame_id,max_linear,...,workspace}`` and
+``/<agent>/safety_filter/{workspace,safety_distance,...}`` (see those nodes). A bad one is
+fatal: logfatal naming it (the full name), exit 1.
 
 Private parameters:
     ~agents                      list of agent names (required; the launch passes the config's)
     ~pose_conv_remap             {name: new name} applied to every pose_conv's topics, as a
                                  <remap> in agent.launch ({robot_pose: robot_pose_sent} for lossy:=true)
     ~first_turn_then_move_remap  the same for the controllers ({cmd_vel: cmd_vel_wanted} for safety:=true)
+    ~safety                      'robot': host every agent's own safety filter too (the
+                                 controllers' remap is then {cmd_vel: cmd_vel_wanted}); anything
+                                 else: none (default 'false'; 'central' is one node elsewhere)
     ~tick                        'shared' (default: one loop ticks every controller of a rate) or
                                  'per_agent' (one loop per controller, as separate nodes have)
     ~intra_process               bool (true): each pose_conv hands its robot pose to its agent's
@@ -46,10 +59,11 @@ from first_turn_then_move.node import FirstTurnThenMoveNode
 from first_turn_then_move.params import check_params as controller_params
 from formation_common import params as checks
 from formation_bringup import robot_scope
+from formation_safety import robot_filter_node
 from pose_conv.node import PoseConv
 from pose_conv.params import check_params as pose_conv_params
 
-PC, FTM = 'pose_conv', 'first_turn_then_move'
+PC, FTM, SF = 'pose_conv', 'first_turn_then_move', 'safety_filter'
 
 
 def fatal(problems):
@@ -77,6 +91,7 @@ def read_config():
     intra = rospy.get_param('~intra_process', True)
     if checks.boolean(intra):
         problems.append('bad parameter ~intra_process: ' + checks.boolean(intra))
+    safety = str(rospy.get_param('~safety', False))   # the launch files' 'false' is read as a bool
     if problems:
         fatal(problems)
     per_agent, warnings = {}, []
@@ -88,7 +103,13 @@ def read_config():
         ftm, ftm_problems, ftm_warnings = controller_params(_getter(prefix), prefix)
         problems += pc_problems + ['bad parameter %s: %s' % (n, r) for n, r in ftm_problems]
         warnings += ftm_warnings
-        per_agent[agent] = (pc, ftm)
+        filt = None
+        if safety == 'robot':
+            prefix = robot_scope.private_prefix(agent, SF)
+            filt, sf_opts, sf_problems = robot_filter_node.read_params(_getter(prefix), prefix)
+            problems += ['bad parameter %s: %s' % (n, r) for n, r in sf_problems]
+            filt = filt and (filt, sf_opts)
+        per_agent[agent] = (pc, ftm, filt)
     if problems:
         fatal(problems)
     for text in warnings:
@@ -96,37 +117,58 @@ def read_config():
     return agents, remaps, tick, intra, per_agent
 
 
+def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams):
+    """The agent's own safety filter with the separate node's names; None without one. ``teams``
+    {frame: TeamCache}: one /team_poses subscription for every filter of the process."""
+    if filt is None:
+        return None
+    if opts['frame_id'] not in teams:
+        teams[opts['frame_id']] = robot_filter_node.TeamCache('/team_poses', opts['frame_id'], 'robot_nodes')
+    ns = robot_scope.agent_namespace(agent)
+    return robot_filter_node.RobotFilterNode(
+        agent, filt, opts['frame_id'], opts['blocked_after'],
+        topics=dict(robot_pose=pose_topic, team_poses='/team_poses', cmd_vel=ns + 'cmd_vel'),
+        private=robot_scope.private_prefix(agent, SF), label='%s/%s' % (agent, SF), local_wanted=True,
+        local_pose=local_pose, team=teams[opts['frame_id']])
+
+
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
     agents, remaps, tick, intra, per_agent = read_config()
     broadcaster = None
-    controllers, rates, direct = {}, {}, 0
+    controllers, rates, direct, filters, teams = {}, {}, 0, 0, {}
     for agent in agents:
-        (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace) = per_agent[agent]
+        (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace), filt = per_agent[agent]
         if publish_tf and broadcaster is None:
             broadcaster = tf2_ros.TransformBroadcaster()   # one /tf publisher for all
         pc_topics = robot_scope.topic_names(agent, PC, remaps[PC])
         topics = robot_scope.topic_names(agent, FTM, remaps[FTM])
         local = intra and topics['robot_pose'] == pc_topics['robot_pose']
+        guard = _robot_filter(agent, *(filt or (None, None)), pose_topic=topics['robot_pose'], local_pose=local,
+                              teams=teams)
         node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), ftm_frame, timeout, workspace,
                                      topics=topics,
                                      service=robot_scope.service_names(agent, FTM)['set_enabled'],
-                                     label='%s/%s' % (agent, FTM), local_pose=local)
+                                     label='%s/%s' % (agent, FTM), local_pose=local,
+                                     on_command=guard.on_wanted if guard else None)
         PoseConv(frame_id, child, publish_tf, pose_topic=pc_topics['pose'],
                  robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
-                 label='%s/%s' % (agent, PC), local=[node.on_pose] if local else ())
+                 label='%s/%s' % (agent, PC),
+                 local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
+        filters += guard is not None
         direct += local
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
     groups = robot_scope.tick_groups(rates, tick)
     rospy.loginfo('robot_nodes: %d agents (%s), a pose_conv and a first_turn_then_move each; %d tick '
-                  'loop%s (%s)%s%s%s' % (
+                  'loop%s (%s)%s%s%s%s' % (
                       len(agents), ', '.join(agents), len(groups), '' if len(groups) == 1 else 's',
                       ', '.join(sorted('%g Hz' % r for r in {r for r, _ in groups})),
                       ', robot_pose handed over in-process for %d' % direct if direct else '',
                       ''.join(', %s remapped %s' % (n, remaps[n]) for n in (PC, FTM) if remaps[n]),
+                      ', %d safety filters in-process' % filters if filters else '',
                       '' if broadcaster else ', no tf'))
     threads = [threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate),
                                 name='tick-%s' % group[0], daemon=True) for rate, group in groups]

@@ -57,6 +57,6 @@ def test_each_robot_gets_exactly_its_row():
 def test_robot_launch_takes_the_namespace_from_outside():
     cfg = load('robot.launch', ['neighbours:={turtle1: 0.5, turtle2: 0.5}', 'jitter:=0.2'])
     names = sorted(n.namespace + n.name for n in cfg.nodes)
-    assert names == ['/first_turn_then_move', '/formation_agent', '/pose_conv']   # ROS_NAMESPACE prefixes them
+    assert names == ['/first_turn_then_move', '/formation_agent', '/pose_conv', '/safety_filter']   # ROS_NAMESPACE prefixes them
     assert cfg.params['/formation_agent/neighbours/turtle2'].value == 0.5
     assert cfg.params['/formation_agent/jitter'].value == 0.2

@@ -61,6 +61,15 @@ class Barriers:
         d = points[i] - points[j]
         return np.column_stack((i, j)), (d * d).sum(axis=1) - self.point_distance ** 2
 
+    def neighbour_barriers(self, points, extra=None):
+        """h_0j of robot 0 and each other point j: (pairs (k, 2) int, h (k,)); ``extra`` (k,)
+        m added to the point distance of each neighbour (a stale one's possible travel)."""
+        k = len(points) - 1
+        pairs = np.column_stack((np.zeros(k, int), np.arange(1, k + 1)))
+        d = points[0] - points[1:]
+        ds = self.point_distance + (np.zeros(k) if extra is None else np.asarray(extra, float))
+        return pairs, (d * d).sum(axis=1) - ds ** 2
+
     def wall_barriers(self, points):
         """(robot index, inward normal (2,), h) for every wall of every point."""
         if self.world is None:
@@ -74,28 +83,31 @@ class Barriers:
         h = np.column_stack((x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off)).ravel()
         return idx, normals, h
 
-    def constraints(self, points, theta, free, fixed_u, pairs, hp, widx, wn, hw):
+    def constraints(self, points, theta, free, fixed_u, pairs, hp, widx, wn, hw, shares=None):
         """Rows G, b of G u <= b over the free robots' stacked velocities; the other robots move
-        with ``fixed_u``."""
+        with ``fixed_u``. ``shares`` (one per pair, default 1): the part of each pair's condition
+        these rows enforce; the decentralised filter takes 1/2 of a pair whose other robot
+        enforces the other half (Wang, Ames, Egerstedt 2017), 1 where it takes it all."""
         col = -np.ones(len(points), int)
         col[free] = np.arange(len(free))
         m = 2 * len(free)
         rows, rhs = [], []
         reach = 2.0 * self.max_point_speed
-        for (i, j), hij in zip(pairs, hp):
+        shares = np.ones(len(hp)) if shares is None else np.asarray(shares, float)
+        for (i, j), hij, share in zip(pairs, hp, shares):
             if col[i] < 0 and col[j] < 0:
                 continue
             d = points[i] - points[j]
             r = math.sqrt(float(d @ d))
             # |2 d'(u_i - u_j)| <= 2 r (2 v_max): a pair that far apart cannot become active
-            if 2.0 * r * reach <= self.gamma * hij:
+            if 2.0 * r * reach <= share * self.gamma * hij:
                 continue
             row = np.zeros(m)
-            b = self.gamma * hij
+            b = share * self.gamma * hij
             if hij < 0:
                 # already too close (late poses, a robot driven by hand): ask for a separation
                 # speed the caps can give, so that the pair can recover instead of freezing
-                b = max(b, -r * self.separation_speed)
+                b = max(b, -share * r * self.separation_speed)
             for k, sign in ((i, -2.0), (j, 2.0)):
                 if col[k] >= 0:
                     row[2 * col[k]:2 * col[k] + 2] = sign * d

@@ -53,10 +53,19 @@ class Recorder:
         with self.lock:
             return [m for (ts, m) in self.msgs if ts >= t]
 
-    def settle(self, t=0.15):
-        """The latest message once the simulator has had a few ticks."""
-        time.sleep(t)
-        return self.wait()
+    def settle(self, n=3, timeout=10.0):
+        """The latest message once ``n`` have arrived after this call: the simulator publishes
+        a pose every tick, so a request queued before the call (a teleport, applied at the next
+        tick) is in every one after the first. By messages, not a sleep: a fixed 0.15 s saw the
+        pose before a teleport on a machine loaded by four test suites at once."""
+        t0 = time.monotonic()
+        deadline = t0 + timeout
+        while time.monotonic() < deadline:
+            got = self.since(t0)
+            if len(got) >= n:
+                return got[-1]
+            time.sleep(0.005)
+        raise AssertionError('fewer than %d messages on %s in %g s' % (n, self.sub.name, timeout))
 
 
 def expected(p, vx, vy, w, steps=1):
@@ -244,16 +253,16 @@ class Interface(unittest.TestCase):
         self.assertEqual((c.r, c.g, c.b), (69, 100, 255))     # ~background_g=100 from the launch
         self.wait_subscribed()
         self.drive(1.0, 0.0, 0.5)
-        c = color.settle(0.05)
+        c = color.settle()
         self.assertEqual((c.r, c.g, c.b), (179, 184, 255))     # the default pen, under the turtle
         rospy.ServiceProxy('/turtle1/set_pen', SetPen)(255, 0, 0, 5, 0)
         self.drive(1.0, 0.0, 0.5)
-        c = color.settle(0.05)
+        c = color.settle()
         self.assertEqual((c.r, c.g, c.b), (255, 0, 0))
         rospy.ServiceProxy('/turtle1/set_pen', SetPen)(0, 255, 0, 3, 1)   # off
         rospy.ServiceProxy('/turtle1/teleport_absolute', TeleportAbsolute)(1.0, 1.0, 0.0)
         self.drive(1.0, 0.0, 0.4)
-        c = color.settle(0.05)
+        c = color.settle()
         self.assertEqual((c.r, c.g, c.b), (69, 100, 255))
         rospy.set_param('/turtlesim/background_b', 0)      # read only on clear
         time.sleep(0.1)

@@ -15,6 +15,8 @@ Private parameters:
       it to the drivers' control period (formation.launch: 0.05, the controllers' 20 Hz).
   ~pace_timeout (float, wall s, 1.0): stop waiting for a turtle whose commands have not come
       for this long (a paused or dead driver) until its next command.
+  ~team_poses_rate (float Hz of the simulator's time, 0 = off): publish every turtle's pose in
+      one team_poses message at this rate (formation.launch: 20, for the per-robot safety filters).
   ~rospy_internals (bool, true): use the rospy 1.15 internals of
       headless_turtlesim.rospy_internals for speed; false (or another rospy) uses public API.
 
@@ -23,6 +25,8 @@ Topics:
   <turtle>/cmd_vel (geometry_msgs/Twist, subscribed, queue 1): linear.x, linear.y, angular.z.
   <turtle>/pose (turtlesim/Pose, published every step).
   <turtle>/color_sensor (turtlesim/Color, published every step while it has subscribers).
+  team_poses (formation_msgs/TeamPoses, published at ~team_poses_rate when it is > 0): every
+      turtle's x, y, theta in frame world, stamped with the step's time.
 
 Services:
   spawn (turtlesim/Spawn), kill (turtlesim/Kill), clear (std_srvs/Empty),
@@ -47,6 +51,7 @@ from headless_turtlesim.raster import DEFAULT_BACKGROUND
 from headless_turtlesim.rospy_internals import Internals
 from headless_turtlesim.services import Services
 from headless_turtlesim.step_loop import StepLoop
+from headless_turtlesim.team_poses import TeamPosesPublisher
 from headless_turtlesim.world import World
 
 SPAWN_MARGIN = 1.0    # metres kept free along the walls by ~random_spawn
@@ -108,6 +113,9 @@ def main():
         pace_timeout = rospy.get_param('~pace_timeout', 1.0)
         if isinstance(pace_timeout, bool) or not valid(pace_timeout) or float(pace_timeout) <= 0:
             raise ConfigError('~pace_timeout must be a finite number of seconds > 0, got %r' % (pace_timeout,))
+        team_rate = rospy.get_param('~team_poses_rate', 0.0)
+        if isinstance(team_rate, bool) or not valid(team_rate) or float(team_rate) < 0:
+            raise ConfigError('~team_poses_rate must be a finite number of Hz >= 0 (0: off), got %r' % (team_rate,))
         use_internals = rospy.get_param('~rospy_internals', True)
         if not isinstance(use_internals, bool):
             raise ConfigError('~rospy_internals must be true or false, got %r' % (use_internals,))
@@ -126,7 +134,8 @@ def main():
     # Pacing (sim time only): no step more than `pace` past any driven turtle's last command.
     pacer = Pacer(float(pace), DT, float(pace_timeout)) if sim_time and float(pace) > 0 else None
     stop = threading.Event()         # the step loop's stop flag, set from rospy's shutdown hook
-    world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals)
+    team = TeamPosesPublisher(float(team_rate)) if float(team_rate) > 0 else None
+    world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team)
     loop = StepLoop(world, float(factor), stop)
     rospy.loginfo('Starting turtlesim with node name %s (%s)' % (rospy.get_name(), internals.describe()))
     if sim_time:

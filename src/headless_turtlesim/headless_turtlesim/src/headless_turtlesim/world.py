@@ -17,8 +17,10 @@ class World:
     step loop (step_loop.StepLoop) advances ``step_count`` and ``sim_now`` under sim time.
     """
 
-    def __init__(self, sim_time, real_time_factor, initial, handoff, pacer=None, internals=None):
+    def __init__(self, sim_time, real_time_factor, initial, handoff, pacer=None, internals=None,
+                 team=None):
         self.sim_time = sim_time
+        self.team = team             # a team_poses.TeamPosesPublisher, or None
         self.internals = internals or Internals()
         self.pacer = pacer
         self.handoff = handoff
@@ -144,7 +146,11 @@ class World:
                     rospy.logwarn(WALL_WARNING % (x, yq))
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
         subscribed = self.internals.subscribed   # publish() costs ~20 us even to nobody
-        for i, (t, p) in enumerate(zip(turtles, sw.poses())):
+        poses = sw.poses()
+        if self.team is not None:
+            self.team.step(now, rospy.Time.from_sec(now) if self.sim_time else rospy.Time.now(),
+                           [t.name for t in turtles], poses)
+        for i, (t, p) in enumerate(zip(turtles, poses)):
             if subscribed(t.pose_pub):
                 m = t.pose_msg
                 m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p

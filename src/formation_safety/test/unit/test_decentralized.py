@@ -1,0 +1,131 @@
+"""Unit tests of the per-robot safety filter (formation_safety.decentralized): each robot's own
+share of every pair's barrier keeps every pair safe, stale neighbours and a stale own pose."""
+import math
+
+import numpy as np
+from hypothesis import given, settings, strategies as st
+
+from formation_safety import DEFAULTS, SafetyFilter, look_ahead_points, to_point_velocity
+from formation_safety.decentralized import RobotFilter, default_range
+from headless_turtlesim.kinematics import WORLD, unicycle_step
+
+ARENA = (0.0, 0.0, WORLD, WORLD)   # a square arena of turtlesim's size
+DT = 0.05
+
+
+def step_team(filters, poses, wanted, t, ages=None):
+    """Every robot filters its own wanted command seeing the others; returns the commands."""
+    cmds = []
+    for k, f in enumerate(filters):
+        others = [tuple(p) + ((ages[j] if ages is not None else 0.0),)
+                  for j, p in enumerate(poses) if j != k]
+        cmds.append(f.filter(poses[k], wanted[k], others, now=t).cmd)
+    return np.array(cmds)
+
+
+def drive(filters, poses, goals, seconds, speed=0.5):
+    """Each robot drives straight at its goal (a plain proportional nominal) through its own filter,
+    on turtlesim's unicycle step; returns the poses' history."""
+    poses = np.array(poses, float)
+    history = [poses.copy()]
+    for k in range(int(seconds / DT)):
+        wanted = []
+        for (x, y, th), (gx, gy) in zip(poses, goals):
+            err = math.atan2(gy - y, gx - x) - th
+            err = math.atan2(math.sin(err), math.cos(err))
+            dist = math.hypot(gx - x, gy - y)
+            wanted.append((min(speed, dist) * max(0.0, math.cos(err)), max(-1.5, min(1.5, 3.0 * err))))
+        cmds = step_team(filters, poses, wanted, k * DT)
+        for i in range(len(poses)):
+            for _ in range(3):   # three turtlesim steps of the held command, about one period
+                poses[i] = unicycle_step(*poses[i], cmds[i][0], cmds[i][1], DT / 3)
+        history.append(poses.copy())
+    return history
+
+
+def closest(history):
+    return min(SafetyFilter.closest_approach(p)[0] for p in history)
+
+
+def test_each_robot_keeps_half_of_each_pair_row():
+    f = RobotFilter(ARENA)
+    pose = np.array([5.0, 5.0, 0.0])
+    other = (5.0 + f.point_distance + 2 * f.look_ahead + 0.05, 5.0, math.pi, 0.0)
+    r = f.filter(pose, (0.5, 0.0), [other], now=0.0)
+    p = look_ahead_points(np.array([pose, other[:3]]), f.look_ahead)
+    d = p[0] - p[1]
+    h = d @ d - f.point_distance ** 2
+    u = to_point_velocity([pose[2]], [r.cmd[0]], [r.cmd[1]], f.look_ahead)[0]
+    assert -2 * d @ u <= 0.5 * f.gamma * h + 1e-6
+    assert r.acted and r.solved and r.neighbours == 1
+
+
+def test_a_stale_neighbour_is_inflated_and_taken_whole():
+    f = RobotFilter(ARENA, bias=0.0)
+    pose = (5.0, 5.0, 0.0)
+    gap = f.point_distance + 2 * f.look_ahead + 0.3
+    fresh = f.filter(pose, (0.5, 0.0), [(5.0 + gap, 5.0, math.pi, 0.0)]).cmd[0]
+    stale = f.filter(pose, (0.5, 0.0), [(5.0 + gap, 5.0, math.pi, 2.0)]).cmd[0]
+    assert stale < fresh
+    # 2 s old: it could be 1 m closer; from 1.3 m away the robot may not drive at it at all
+    assert stale <= 1e-6
+
+
+def test_a_neighbour_beyond_the_range_does_not_count_unless_stale():
+    f = RobotFilter(ARENA)
+    far = (5.0 + f.range + 0.5, 5.0, math.pi)
+    assert f.filter((5.0, 5.0, 0.0), (0.5, 0.0), [far + (0.0,)]).neighbours == 0
+    assert f.filter((5.0, 5.0, 0.0), (0.5, 0.0), [far + (f.pose_timeout + 2.0,)]).neighbours == 1
+
+
+def test_a_stale_own_pose_stops_the_robot():
+    f = RobotFilter(ARENA)
+    r = f.filter((5.0, 5.0, 0.0), (0.5, 0.3), [], pose_age=f.pose_timeout + 0.1)
+    assert r.stopped and list(r.cmd) == [0.0, 0.0]
+    assert f.filter((5.0, 5.0, 0.0), (0.5, 0.3), [], pose_age=0.5).cmd.tolist() == [0.5, 0.3]
+
+
+def test_default_range_is_the_barrier_plus_a_few_periods_of_closing():
+    r = default_range()
+    ds = DEFAULTS['safety_distance'] + 2 * DEFAULTS['look_ahead'] + DEFAULTS['buffer']
+    assert ds + DEFAULTS['bias_range'] < r < ds + DEFAULTS['bias_range'] + 0.5
+    assert default_range(dict(max_linear=0.2)) < r
+
+
+def test_head_on_pair_passes_each_on_its_own_filter():
+    filters = [RobotFilter(ARENA), RobotFilter(ARENA)]
+    history = drive(filters, [(3.0, 5.5, 0.0), (8.0, 5.5, math.pi)], [(8.0, 5.5), (3.0, 5.5)], 40.0)
+    assert closest(history) >= DEFAULTS['safety_distance']
+    end = history[-1]
+    assert math.hypot(end[0][0] - 8.0, end[0][1] - 5.5) < 0.2 and math.hypot(end[1][0] - 3.0, end[1][1] - 5.5) < 0.2
+
+
+def test_eight_robots_swapping_across_the_centre_keep_the_distance():
+    n, c, rad = 8, WORLD / 2, 3.0
+    ang = 2 * math.pi * np.arange(n) / n
+    start = [(c + rad * math.cos(a), c + rad * math.sin(a), a + math.pi) for a in ang]
+    goals = [(c - rad * math.cos(a), c - rad * math.sin(a)) for a in ang]
+    filters = [RobotFilter(ARENA) for _ in range(n)]
+    history = drive(filters, start, goals, 90.0)
+    assert closest(history) >= DEFAULTS['safety_distance']
+    assert max(math.hypot(p[0] - g[0], p[1] - g[1]) for p, g in zip(history[-1], goals)) < 0.3
+
+
+@settings(max_examples=40)
+@given(st.lists(st.tuples(st.floats(1.0, WORLD - 1.0), st.floats(1.0, WORLD - 1.0), st.floats(-math.pi, math.pi)),
+                min_size=2, max_size=6),
+       st.lists(st.tuples(st.floats(-0.5, 0.5), st.floats(-1.5, 1.5)), min_size=6, max_size=6))
+def test_the_halves_add_up_to_every_pair_row(poses, wanted):
+    # robots in the safe set, each filtering its own command: together they keep the central rows
+    poses = np.array(poses)
+    f = RobotFilter(ARENA)
+    pts = look_ahead_points(poses, f.look_ahead)
+    d = pts[:, None, :] - pts[None, :, :]
+    if len(poses) > 1 and np.sqrt((d ** 2).sum(-1))[np.triu_indices(len(poses), 1)].min() <= f.point_distance + 0.01:
+        return
+    filters = [RobotFilter(ARENA) for _ in poses]
+    cmds = step_team(filters, poses, wanted[:len(poses)], None)
+    u = to_point_velocity(poses[:, 2], cmds[:, 0], cmds[:, 1], f.look_ahead)
+    pairs, h = f.pair_barriers(pts)
+    for (i, j), hij in zip(pairs, h):
+        assert -2 * (pts[i] - pts[j]) @ (u[i] - u[j]) <= f.gamma * hij + 1e-6
