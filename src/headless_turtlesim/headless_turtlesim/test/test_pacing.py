@@ -15,6 +15,11 @@ from turtlesim.msg import Pose
 
 LEAD = 4          # ceil(0.05 / 0.016)
 TIMEOUT = 3.0     # ~pace_timeout of pacing.test
+# Running free against waiting: waiting, the simulator creeps a step per 0.25 s wall (0.064x real
+# time); free, one turtle runs at hundreds of x on a quiet machine, and fell under 5x beside three
+# other test suites on two cores (make test-fresh, 2026-12-17). 1x tells the two apart with
+# margin on either side, on any load.
+FREE = 1.0
 
 
 def wait_connected(pub, n=1, timeout=20.0):
@@ -33,7 +38,7 @@ class Pacing(unittest.TestCase):
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(1.0)
         rtf = (rospy.get_time() - t0) / (time.monotonic() - t0w)
-        self.assertGreater(rtf, 5.0, 'nothing drives the turtle: the simulator must not wait')
+        self.assertGreater(rtf, FREE, 'nothing drives the turtle: the simulator must not wait')
 
     def test_2_a_rate_driver_is_kept_pace_with(self):
         counts = {}
@@ -79,14 +84,14 @@ class Pacing(unittest.TestCase):
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(1.0)                    # well within ~pace_timeout (3 s)
         crept = (rospy.get_time() - t0) / (time.monotonic() - t0w)
-        # one step per 0.25 s of waiting: 0.064x real time at most (it ran at > 5x when free;
+        # one step per 0.25 s of waiting: 0.064x real time at most (it ran at > FREE when free;
         # with the 20 ms it had before, 0.8x)
         self.assertLess(crept, 0.3, 'it did not wait for the driver (%.2fx real time)' % crept)
         time.sleep(TIMEOUT + 0.5)          # released: free again
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(1.0)
         free = (rospy.get_time() - t0) / (time.monotonic() - t0w)
-        self.assertGreater(free, 5.0, 'it still waits for a driver silent for %.0f s' % (TIMEOUT + 1.5))
+        self.assertGreater(free, FREE, 'it still waits for a driver silent for %.0f s' % (TIMEOUT + 1.5))
         pub.unregister()
 
     def test_4_a_driver_that_leaves_is_not_waited_for(self):
@@ -103,7 +108,7 @@ class Pacing(unittest.TestCase):
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(1.0)
         free = (rospy.get_time() - t0) / (time.monotonic() - t0w)
-        self.assertGreater(free, 5.0, 'a disconnected driver is still waited for (%.1fx)' % free)
+        self.assertGreater(free, FREE, 'a disconnected driver is still waited for (%.1fx)' % free)
 
 
 if __name__ == '__main__':
