@@ -150,7 +150,7 @@ def table(results, names, distance):
         row('%s: not reached (120 s a step)' % label, lambda rs, kind=kind: '**%d** (without: %d)' % (
             sum(not r[2][kind]['reached'] for r in has(rs)), sum(not r[2]['off']['reached'] for r in has(rs))))
         row('%s: time to formation over the unfiltered, median / worst' % label, ratio)
-        row('%s: CPU per run, median (s)' % label, lambda rs, kind=kind: '%.1f' % np.median(
+        row('%s: wall time of one run, median (s)' % label, lambda rs, kind=kind: '%.1f' % np.median(
             [r[2][kind]['cpu'] for r in has(rs)] or [math.nan]))
     return '\n'.join(rows) + '\n'
 

@@ -26,7 +26,7 @@ END = '<!-- end of the generated block -->'
 
 # Where the figures of each benchmark that make bench does not run are (paths from doc/).
 BY_HAND_FIGURES = {
-    'safety.py': ('../bench/safety.md', 'the safety filter against none, 200 starts of each scenario'),
+    'safety.py': ('../bench/safety.md', 'the central filter and a filter per robot against none, side by side'),
     'distributed.py': ('../bench/distributed.json', 'central against distributed mode, model and live'),
     'one_process.py': ('../bench/one_process.json', 'the robot side as one process against separate ones'),
     'close_starts.py': ('measurements.md#safety-filter-from-close-starts',
