@@ -6,7 +6,9 @@ it does not wait at all for one that disconnects."""
 import threading
 import time
 import unittest
+import xmlrpc.client
 
+import rosgraph
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
@@ -20,6 +22,23 @@ TIMEOUT = 3.0     # ~pace_timeout of pacing.test
 # other test suites on two cores (make test-fresh, 2026-12-17). 1x tells the two apart with
 # margin on either side, on any load.
 FREE = 1.0
+
+
+def new_driver(timeout=10.0):
+    """A publisher on /turtle1/cmd_vel, once the simulator holds no connection to the previous
+    test's (unregistered just before). rospy ignores a new publisher at an address it still has
+    a connection to, so a new one announced before the simulator has dropped the old connection
+    is never connected (seen in make test: 20 s without a connection in test_4)."""
+    topic = '/turtle1/cmd_vel'
+    master = rosgraph.Master(rospy.get_name())
+    sim = xmlrpc.client.ServerProxy(master.lookupNode('/turtlesim'))
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        code, _, info = sim.getBusInfo(rospy.get_name())
+        if code != 1 or not [c for c in info if len(c) > 4 and c[4] == topic]:
+            break
+        time.sleep(0.05)
+    return rospy.Publisher(topic, Twist, queue_size=1)
 
 
 def wait_connected(pub, n=1, timeout=20.0):
@@ -49,7 +68,7 @@ class Pacing(unittest.TestCase):
                 k = round(m.angular_velocity * 1000)
                 counts[k] = counts.get(k, 0) + 1
         sub = rospy.Subscriber('/turtle1/pose', Pose, on_pose)
-        pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
+        pub = new_driver()
         self.assertTrue(wait_connected(pub))
         time.sleep(0.5)
         rate = rospy.Rate(20.0)            # ROS time, as a controller
@@ -77,7 +96,7 @@ class Pacing(unittest.TestCase):
             rtf, sorted(set(seen.values()))))
 
     def test_3_a_silent_driver_is_crept_past_then_released(self):
-        pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
+        pub = new_driver()
         self.assertTrue(wait_connected(pub))
         pub.publish(Twist())
         time.sleep(0.3)                    # the command is in, the simulator stops 4 steps on
@@ -95,7 +114,7 @@ class Pacing(unittest.TestCase):
         pub.unregister()
 
     def test_4_a_driver_that_leaves_is_not_waited_for(self):
-        pub = rospy.Publisher('/turtle1/cmd_vel', Twist, queue_size=1)
+        pub = new_driver()
         self.assertTrue(wait_connected(pub))
         pub.publish(Twist())
         time.sleep(0.3)
