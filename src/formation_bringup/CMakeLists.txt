@@ -50,9 +50,13 @@ if(CATKIN_ENABLE_TESTING)
   # distributed formation agents, and with every robot's nodes (the filter too) in one process.
   foreach(mode "" "distributed:=true" "one_process:=true")
     add_rostest(test/safety.test ARGS case:=swap2 ${mode})
-    add_rostest(test/safety.test ARGS case:=swap8 ${mode})
     add_rostest(test/safety_series1.test ARGS seed:=24 ${mode})
   endforeach()
+  add_rostest(test/safety.test ARGS case:=swap8)
+  add_rostest(test/safety.test ARGS case:=swap8 one_process:=true)
+  # distributed with the robot side in one process: 8 x 4 separate processes took 3 minutes
+  # beside the rest of make test (61 s this way on a quiet machine)
+  add_rostest(test/safety.test ARGS case:=swap8 distributed:=true one_process:=true)
   # the central filter, kept for comparison
   add_rostest(test/safety.test ARGS case:=swap8 safety:=central)
   # a robot whose own filter is killed stops by its base's command timeout
