@@ -70,6 +70,15 @@ class Pacing(unittest.TestCase):
         sub = rospy.Subscriber('/turtle1/pose', Pose, on_pose)
         pub = new_driver()
         self.assertTrue(wait_connected(pub))
+        # the poses must be coming in before the first command: make test once saw the
+        # commands 1-39 applied before this subscription's connection came up
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline:
+            with lock:
+                if counts:
+                    break
+            time.sleep(0.01)
+        self.assertTrue(counts, 'no pose of turtle1 within 20 s')
         time.sleep(0.5)
         rate = rospy.Rate(20.0)            # ROS time, as a controller
         t0w, t0 = time.monotonic(), rospy.get_time()
