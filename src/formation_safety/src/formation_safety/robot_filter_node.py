@@ -39,7 +39,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Bool, Float64
 
 from formation_common import params as checks
-from formation_common.geometry import quaternion_yaw
+from formation_common.geometry import planar_pose
 from formation_msgs.msg import TeamPoses
 from formation_safety.decentralized import RobotFilter
 from formation_safety.defaults import DEFAULTS, validate
@@ -116,14 +116,12 @@ class RobotFilterNode:
             rospy.logwarn('%s: %s' % (self.label, text))
 
     def on_pose(self, msg):
-        p, o = msg.pose.position, msg.pose.orientation
-        yaw = quaternion_yaw(o.x, o.y, o.z, o.w)
-        if msg.header.frame_id.lstrip('/') != self.frame_id or yaw is None \
-                or not (math.isfinite(p.x) and math.isfinite(p.y)):
+        pose = planar_pose(msg, self.frame_id)
+        if pose is None:
             self._warn('pose', 'ignoring a robot_pose in frame %r or with a non-finite pose' % msg.header.frame_id)
             return
         with self.lock:
-            self.pose, self.pose_t = (p.x, p.y, yaw), msg.header.stamp.to_sec()
+            self.pose, self.pose_t = pose, msg.header.stamp.to_sec()
 
     def on_wanted_msg(self, msg):
         self.on_wanted(msg.linear.x, msg.angular.z)

@@ -56,7 +56,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64, String
 
 from formation_common import params as checks
-from formation_common.geometry import quaternion_yaw
+from formation_common.geometry import planar_pose
 from formation_common.status import configured_team
 from formation_common.tick import run_ticks
 import formation_safety as safety
@@ -98,15 +98,13 @@ class SafetyFilterNode:
             self.subs.append(rospy.Subscriber('%s/cmd_vel_wanted' % a, Twist, self.on_wanted, i, queue_size=1))
 
     def on_pose(self, msg, i):
-        p, o = msg.pose.position, msg.pose.orientation
-        yaw = quaternion_yaw(o.x, o.y, o.z, o.w)
-        if msg.header.frame_id.lstrip('/') != self.frame_id or yaw is None \
-                or not (math.isfinite(p.x) and math.isfinite(p.y)):
+        pose = planar_pose(msg, self.frame_id)
+        if pose is None:
             rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: ignoring a %s/robot_pose in frame %r '
                                    'or with a non-finite pose' % (self.agents[i], msg.header.frame_id))
             return
         with self.lock:
-            self.poses[i] = (p.x, p.y, yaw)
+            self.poses[i] = pose
             self.pose_t[i] = rospy.Time.now().to_sec()
 
     def on_wanted(self, msg, i):

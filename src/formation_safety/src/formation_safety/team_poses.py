@@ -15,7 +15,6 @@ Private parameters (defaults):
 Subscribes <agent>/robot_pose (geometry_msgs/PoseStamped) per agent; publishes team_poses
 (formation_msgs/TeamPoses, relative: /team_poses at the root).
 """
-import math
 import sys
 import threading
 
@@ -23,7 +22,7 @@ import rospy
 from geometry_msgs.msg import Pose2D, PoseStamped
 
 from formation_common import params as checks
-from formation_common.geometry import quaternion_yaw
+from formation_common.geometry import planar_pose
 from formation_common.status import configured_agents
 from formation_common.tick import run_ticks
 from formation_msgs.msg import TeamPoses
@@ -43,15 +42,13 @@ class TeamPosesNode:
                      for a in self.agents]
 
     def on_pose(self, msg, agent):
-        p, o = msg.pose.position, msg.pose.orientation
-        yaw = quaternion_yaw(o.x, o.y, o.z, o.w)
-        if msg.header.frame_id.lstrip('/') != self.frame_id or yaw is None \
-                or not (math.isfinite(p.x) and math.isfinite(p.y)):
+        pose = planar_pose(msg, self.frame_id)
+        if pose is None:
             rospy.logwarn_throttle(LOG_PERIOD, 'team_poses: ignoring a %s/robot_pose in frame %r or with a '
                                    'non-finite pose' % (agent, msg.header.frame_id))
             return
         with self.lock:
-            self.latest[agent] = (Pose2D(p.x, p.y, yaw), msg.header.stamp)
+            self.latest[agent] = (Pose2D(*pose), msg.header.stamp)
 
     def tick(self):
         with self.lock:
