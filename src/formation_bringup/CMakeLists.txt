@@ -61,4 +61,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/safety.test ARGS case:=swap8 safety:=central)
   # a robot whose own filter is killed stops by its base's command timeout
   add_rostest(test/filter_kill.test)
+  # every robot's nodes frozen 3 wall s at real_time_factor 0: the paced simulator waits for them
+  add_rostest(test/frozen_robots.test)
 endif()

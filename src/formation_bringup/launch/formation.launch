@@ -41,6 +41,10 @@
     <!-- keep pace with the drivers: no step more than one control period (the controllers' and
          the safety filter's 20 Hz) past any driven turtle's last cmd_vel -->
     <param name="pace" value="0.05"/>
+    <!-- ... and wait up to 5 wall s for a driver's next command before it is left behind (a
+         paused controller): the node's 1 s left a loaded machine's slow robot_nodes behind, and
+         the robots drove on unfiltered in simulated time (distributed swap8: 0.43 m) -->
+    <param name="pace_timeout" value="5.0"/>
     <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours -->
     <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') else 0.0)"/>
   </node>

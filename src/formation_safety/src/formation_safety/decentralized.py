@@ -8,10 +8,13 @@ while each robot solves a QP in its own two variables (formation_safety.barriers
 shared with the central filter). The walls and the caps are the robot's own. u_i = 0 meets every
 row whenever the robot is in the safe set, so the QP is feasible there.
 
-A neighbour whose pose is older than ``pose_timeout`` may not be there any more, nor cooperate:
-it stays an obstacle at its last position, its barrier distance inflated by the distance it
-could have moved since (``max_linear`` times its age), and the robot takes the whole of that
-pair's condition (share 1). A robot whose own pose is stale stops. The deadlock rules of the
+Poses have an age (a motion-capture frame's delivery, a loaded machine): every pair's barrier
+distance is inflated by the distance the two could have moved since their poses were taken
+(``max_linear`` times the sum of the two ages), so the certificate holds for where they may be
+now, not only for where they were seen. A neighbour whose pose is older than ``pose_timeout``
+may not be there any more, nor cooperate: it stays an obstacle at its last position, inflated
+so, and the robot takes the whole of that pair's condition (share 1). A robot whose own pose is
+stale stops. The deadlock rules of the
 central filter act the same way per robot: the right-hand bias near a neighbour, the escape of a
 robot held still (formation_safety.deadlock), and ``blocked_for`` reports how long it has been
 held.
@@ -94,8 +97,10 @@ class RobotFilter(Barriers):
         centre_d = np.hypot(others[:, 0] - me[0], others[:, 1] - me[1])
         closest = float(centre_d.min()) if len(others) else math.inf
         stale = others[:, 3] > self.pose_timeout
-        # a stale neighbour may have moved towards us since: it counts from further away too
-        extra = np.where(stale, self.max_linear * others[:, 3], 0.0)
+        # each of the two may have moved towards the other since its pose was taken: the pair's
+        # barrier distance grows by what both could have driven (a neighbour's 50 ms old pose,
+        # 2.5 cm; a stale one's, more), and it counts from further away too
+        extra = self.max_linear * (others[:, 3] + max(0.0, float(pose_age)))
         near = centre_d <= self.range + extra
         others, stale, extra = others[near], stale[near], extra[near]
         poses = np.vstack((me, others[:, :3]))

@@ -3,6 +3,7 @@ share of every pair's barrier keeps every pair safe, stale neighbours and a stal
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from formation_safety import DEFAULTS, SafetyFilter, look_ahead_points, to_point_velocity
@@ -129,3 +130,17 @@ def test_the_halves_add_up_to_every_pair_row(poses, wanted):
     pairs, h = f.pair_barriers(pts)
     for (i, j), hij in zip(pairs, h):
         assert -2 * (pts[i] - pts[j]) @ (u[i] - u[j]) <= f.gamma * hij + 1e-6
+
+
+def test_pose_ages_inflate_the_barrier_of_a_fresh_neighbour_too():
+    # head-on, just outside the barrier with fresh poses: the wanted speed passes; with the
+    # neighbour's pose 0.3 s old (or this robot's own) they may be 0.15 m closer, and it slows
+    f = RobotFilter(ARENA, bias=0.0)
+    pose = (5.0, 5.0, 0.0)
+    gap = f.point_distance + 2 * f.look_ahead + 0.3
+    now = f.filter(pose, (0.5, 0.0), [(5.0 + gap, 5.0, math.pi, 0.0)]).cmd[0]
+    assert now == pytest.approx(0.5)
+    old = f.filter(pose, (0.5, 0.0), [(5.0 + gap, 5.0, math.pi, 0.3)]).cmd[0]
+    own = f.filter(pose, (0.5, 0.0), [(5.0 + gap, 5.0, math.pi, 0.0)], pose_age=0.3).cmd[0]
+    assert old < now - 0.05
+    assert own == pytest.approx(old)

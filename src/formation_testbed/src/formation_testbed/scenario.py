@@ -178,7 +178,16 @@ class Scenario:
         if moved < 0.5 * self.drive_distance:
             raise StepFailed('%s moved only %.2f m' % (name, moved))
         parked = self.position(name)
-        self.wait_reached('square kept around the driven %s' % name, 'square', since=driven_at)
+        # the person holds the stick at zero until the release: the turtle stays parked, and a
+        # paced simulator is fed (a silent driver is waited for ~pace_timeout, 5 wall s here)
+        holding = threading.Event()
+        hold = threading.Thread(target=self._hold, args=(cmd, holding), daemon=True)
+        hold.start()
+        try:
+            self.wait_reached('square kept around the driven %s' % name, 'square', since=driven_at)
+        finally:
+            holding.set()
+            hold.join()
         drift = float(np.hypot(*(self.position(name) - parked)))
         if drift > 0.05:
             raise StepFailed('%s drifted %.3f m while its controller was paused' % (name, drift))
@@ -192,6 +201,17 @@ class Scenario:
         self.emit('done', what, duration=round(st.header.stamp.to_sec() - released, 2),
                   detail='shape error %.4f m' % st.shape_error)
         self.results.append((what, st.header.stamp.to_sec() - released))
+
+    @staticmethod
+    def _hold(cmd, done):
+        """Publishes a zero command at DRIVE_RATE until ``done`` is set."""
+        rate = TickRate(DRIVE_RATE)
+        while not (done.is_set() or rospy.is_shutdown()):
+            cmd.publish(Twist())
+            try:
+                rate.sleep()
+            except rospy.ROSInterruptException:
+                return
 
     def _drive_to(self, cmd, name, target):
         """Like a person with a joystick: the controller's own turn-then-drive law
