@@ -44,7 +44,7 @@ import yaml
 
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
 from formation_testbed.placement import spawn_poses
-from formation_testbed.roslaunch_process import (alive, free_port, launch_processes, stop_roslaunch,
+from formation_common.processes import (alive, free_port, launch_processes, stop_roslaunch,
                                                       wait_for_launch)
 
 RADIUS = 3.0

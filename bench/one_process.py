@@ -27,7 +27,7 @@ import time
 
 import yaml
 
-from formation_testbed.roslaunch_process import launch_processes, start_roslaunch, stop_roslaunch
+from formation_common.processes import launch_processes, start_roslaunch, stop_roslaunch
 
 ROBOT_EXES = ('pose_conv_node', 'first_turn_then_move_node', 'robot_nodes')
 TICK = os.sysconf('SC_CLK_TCK')

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import time
 
-from formation_testbed.roslaunch_process import free_port
+from formation_common.processes import free_port
 
 
 def stop(proc, timeout=10.0):

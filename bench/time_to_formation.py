@@ -22,7 +22,7 @@ import numpy as np
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
 from formation_stabilization import algorithm
 from formation_testbed.placement import spawn_poses
-from formation_testbed.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
+from formation_common.processes import start_roslaunch, stop_roslaunch, wait_for_launch
 
 
 def one_run(launch, seed, rtf, extra, wall_limit=120.0):

@@ -10,7 +10,7 @@ import os
 import sys
 import time
 
-from formation_testbed.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
+from formation_common.processes import start_roslaunch, stop_roslaunch, wait_for_launch
 
 
 def main():

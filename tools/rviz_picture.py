@@ -19,7 +19,7 @@ import sys
 import threading
 import time
 
-from formation_testbed.roslaunch_process import start_roslaunch, stop_roslaunch, wait_for_launch
+from formation_common.processes import start_roslaunch, stop_roslaunch, wait_for_launch
 
 RVIZ_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src', 'formation_bringup',
                            'rviz', 'formation.rviz')

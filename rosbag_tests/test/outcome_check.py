@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """rostest: the recorded bag of one series shows its outcome (rosbag_tests.outcomes.check)."""
-import subprocess
 import unittest
 
 import rospy
 import rostest
+from formation_common.processes import run
 
 from rosbag_tests.bags import SeriesBag
 from rosbag_tests.outcomes import check
@@ -17,7 +17,7 @@ class Outcome(unittest.TestCase):
 
     def test_bag_is_complete(self):
         path = rospy.get_param('~bag')
-        r = subprocess.run(['rosbag', 'check', path], capture_output=True, text=True)
+        r = run(['rosbag', 'check', path], timeout=120.0, capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
 
 

@@ -13,7 +13,7 @@ import rosbag
 import rospy
 import rostest
 
-from formation_testbed.roslaunch_process import alive, free_port, kill_all, launch_processes
+from formation_common.processes import alive, free_port, kill_all, launch_processes, run, started
 
 STOP_LIMIT = 15.0   # seconds from SIGINT until the last process of the launch is gone
 # The launch runs at real time, as a user's does by default. At 10x (as this test once ran) its
@@ -28,9 +28,9 @@ def wait_started(env, timeout):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:   # rostopic fails at once while the master is not up yet
         try:
-            if subprocess.run(['rostopic', 'echo', '-n', '1', '--filter', 'not m.started.is_zero()',
-                               '/formation_stabilization/status'], env=env, timeout=deadline - time.monotonic(),
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0:
+            if run(['rostopic', 'echo', '-n', '1', '--filter', 'not m.started.is_zero()',
+                    '/formation_stabilization/status'], env=env, timeout=deadline - time.monotonic(),
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0:
                 return True
         except subprocess.TimeoutExpired:
             return False
@@ -53,41 +53,39 @@ class Recording(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix='recording-')
         bag = os.path.join(tmp, 'square.bag')
         env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port(), ROS_LOG_DIR=tmp)
-        launch = subprocess.Popen(['roslaunch', 'formation_stabilization', 'square.launch', 'record:=true',
-                                   'bag:=' + bag, 'real_time_factor:=1', 'seed:=2'],
-                                  env=env, start_new_session=True, stdout=subprocess.DEVNULL,
-                                  stderr=subprocess.DEVNULL)
         procs = set()
         try:
-            deadline = time.monotonic() + 60
-            self.assertTrue(wait_started(env, 60), 'the formation node did not start')   # goals flowing
-            while not os.path.exists(bag + '.active'):
-                self.assertLess(time.monotonic(), deadline, 'the recording did not start')
-                self.assertIsNone(launch.poll(), 'roslaunch ended early')
-                time.sleep(0.2)
-            time.sleep(2.0)
-            procs = launch_processes(launch.pid)     # roslaunch, the master, every node
-            names = {p: _cmdline(p[0]) for p in procs}
-            self.assertGreater(len(procs), 10, 'the launch should have its master and every node: %s'
-                               % sorted(names.values()))
-            t0 = time.monotonic()
-            os.killpg(launch.pid, signal.SIGINT)       # what Ctrl-C in the terminal does
-            stopped = {}                               # process -> seconds after SIGINT
-            while len(stopped) < len(procs) and time.monotonic() - t0 < STOP_LIMIT:
-                launch.poll()                          # reap roslaunch when it ends
-                now = time.monotonic() - t0
-                for p in procs - alive(procs) - set(stopped):
-                    stopped[p] = now
-                time.sleep(0.05)
-            left = procs - set(stopped)
-            timeline = '\n'.join('%5.1f s  %s' % (t, names[p]) for p, t in sorted(stopped.items(), key=lambda kv: kv[1]))
-            self.assertEqual(left, set(), 'processes left %.0f s after SIGINT: %s\nstopped:\n%s'
-                             % (STOP_LIMIT, [names[p] for p in left], timeline))
-            rospy.loginfo('all %d processes stopped %.1f s after SIGINT:\n%s' % (len(procs), max(stopped.values()), timeline))
+            # every way out stops the launch and all it started (started's stop_tree)
+            with started(['roslaunch', 'formation_stabilization', 'square.launch', 'record:=true', 'bag:=' + bag,
+                          'real_time_factor:=1', 'seed:=2'], env=env, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL) as launch:
+                deadline = time.monotonic() + 60
+                self.assertTrue(wait_started(env, 60), 'the formation node did not start')   # goals flowing
+                while not os.path.exists(bag + '.active'):
+                    self.assertLess(time.monotonic(), deadline, 'the recording did not start')
+                    self.assertIsNone(launch.poll(), 'roslaunch ended early')
+                    time.sleep(0.2)
+                time.sleep(2.0)
+                procs |= launch_processes(launch.pid)    # roslaunch, the master, every node
+                names = {p: _cmdline(p[0]) for p in procs}
+                self.assertGreater(len(procs), 10, 'the launch should have its master and every node: %s'
+                                   % sorted(names.values()))
+                t0 = time.monotonic()
+                os.killpg(launch.pid, signal.SIGINT)       # what Ctrl-C in the terminal does
+                stopped = {}                               # process -> seconds after SIGINT
+                while len(stopped) < len(procs) and time.monotonic() - t0 < STOP_LIMIT:
+                    launch.poll()                          # reap roslaunch when it ends
+                    now = time.monotonic() - t0
+                    for p in procs - alive(procs) - set(stopped):
+                        stopped[p] = now
+                    time.sleep(0.05)
+                left = procs - set(stopped)
+                timeline = '\n'.join('%5.1f s  %s' % (t, names[p]) for p, t in sorted(stopped.items(), key=lambda kv: kv[1]))
+                self.assertEqual(left, set(), 'processes left %.0f s after SIGINT: %s\nstopped:\n%s'
+                                 % (STOP_LIMIT, [names[p] for p in left], timeline))
+                rospy.loginfo('all %d processes stopped %.1f s after SIGINT:\n%s' % (len(procs), max(stopped.values()), timeline))
         finally:
-            kill_all(launch_processes(launch.pid) | procs)
-            launch.kill()
-            launch.wait()
+            kill_all(procs)      # a node its roslaunch left behind is no longer in its tree
         self.assertFalse(os.path.exists(bag + '.active'), 'the bag was left unfinished (.active)')
         with rosbag.Bag(bag) as b:                   # raises on an unindexed bag
             topics = b.get_type_and_topic_info().topics
@@ -96,7 +94,7 @@ class Recording(unittest.TestCase):
         self.assertIn('/formation_stabilization/shape_error', topics)
         self.assertNotIn('/clock', topics)
         self.assertNotIn('/rosout', topics)
-        self.assertEqual(subprocess.run(['rosbag', 'check', bag], capture_output=True).returncode, 0)
+        self.assertEqual(run(['rosbag', 'check', bag], timeout=120.0, capture_output=True).returncode, 0)
 
 
 if __name__ == '__main__':

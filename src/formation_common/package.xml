@@ -16,6 +16,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>rospy</exec_depend>            <!-- tick, status -->
   <exec_depend>formation_msgs</exec_depend>   <!-- status: FormationStatus, ScenarioEvent -->
+  <exec_depend>rosgraph</exec_depend>         <!-- processes: waiting for a launch's master -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

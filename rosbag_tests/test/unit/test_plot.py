@@ -3,7 +3,6 @@
 import math
 import os
 import struct
-import subprocess
 
 import genpy
 import genpy.dynamic
@@ -14,6 +13,7 @@ import rosbag
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64
 
+from formation_common.processes import run
 from formation_msgs.msg import ScenarioEvent
 
 from rosbag_tests import plot as plot_bag
@@ -85,8 +85,8 @@ def png_size(path):
 
 def run_script(*args):
     env = dict(os.environ, PATH='/usr/bin:/bin:' + os.environ.get('PATH', ''))
-    return subprocess.run(['/usr/bin/python3', SCRIPT] + [str(a) for a in args],
-                          capture_output=True, text=True, env=env, timeout=120)
+    return run(['/usr/bin/python3', SCRIPT] + [str(a) for a in args],
+               capture_output=True, text=True, env=env, timeout=120)
 
 
 def test_plot_writes_valid_png(tmp_path):

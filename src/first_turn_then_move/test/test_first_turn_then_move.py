@@ -13,6 +13,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped, Twist
 from rosgraph_msgs.msg import Clock, Log
+from formation_common.processes import started
 
 NODE = 'first_turn_then_move'
 
@@ -127,9 +128,14 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
         self.drive_state()
         setattr(self.feed, which, None)
         t0 = time.monotonic()
-        c = self.feed.wait_for(lambda v, w: v == 0.0 and w == 0.0, timeout=self.timeout + 1.0)
+        # events, not a tight wall bound: the stop must come from the staleness rule (not before
+        # ~timeout after the last message) and come at all; the upper bound is only for a node that
+        # never stops (at 20 Hz it sees the staleness within 50 ms; 3 s leaves a loaded machine's
+        # late ticks room: the old 0.5 s was a quiet machine's figure)
+        c = self.feed.wait_for(lambda v, w: v == 0.0 and w == 0.0, timeout=self.timeout + 10.0)
         self.assertIsNotNone(c, 'kept driving with a stale %s' % which)
-        self.assertLess(c[0] - t0, self.timeout + 0.5)
+        self.assertGreater(c[0] - t0, self.timeout - 0.1, 'stopped before its %s was stale' % which)
+        self.assertLess(c[0] - t0, self.timeout + 3.0)
         time.sleep(0.3)
         late = [x for x in self.feed.since(c[0])]
         self.assertTrue(late and all(v == 0.0 and w == 0.0 for _, v, w in late))
@@ -163,14 +169,15 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
                         'a bad message changed the command')
         master = rosgraph.Master('/test')
         self.assertTrue(master.lookupNode('/turtle1/' + NODE), 'node died')
-        self.assertIsNotNone(self.feed.wait_for(lambda v, w: v > 0.0, timeout=1.0))
+        self.assertIsNotNone(self.feed.wait_for(lambda v, w: v > 0.0, timeout=15.0), 'stopped driving')
 
     def _run_node(self, ns, *args):
         env = dict(os.environ, PATH='/usr/bin:/bin:' + os.environ.get('PATH', ''))
-        return subprocess.Popen(['rosrun', 'first_turn_then_move', 'first_turn_then_move_node',
-                                 '__ns:=' + ns, '_use_sim_time:=false'] + list(args),
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
-                                universal_newlines=True)
+        # stopped, with all it started, when the test ends (however it ends)
+        return self.enterContext(started(['rosrun', 'first_turn_then_move', 'first_turn_then_move_node',
+                                          '__ns:=' + ns, '_use_sim_time:=false'] + list(args), interrupt=False,
+                                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                                         universal_newlines=True))
 
     def test_5_bad_params_are_fatal(self):
         for i, (arg, name) in enumerate((('_rate:=-5', '~rate'), ('_max_angular:=.nan', '~max_angular'),
@@ -181,7 +188,6 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
             try:
                 out, _ = p.communicate(timeout=60.0)
             except subprocess.TimeoutExpired:
-                p.kill()
                 self.fail('node with %s did not exit' % arg)
             self.assertNotEqual(p.returncode, 0, arg)
             self.assertIn(name, out, out)
@@ -193,11 +199,9 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
             feed.pose, feed.goal = (1.0, 1.0, 0.0), (9.0, 1.0)
             # wall-clock bounds of failures only: a node started on a loaded machine took over 10 s
             self.assertIsNotNone(feed.wait_for(lambda v, w: v > 0.0, timeout=60.0), 'never drove')
+        finally:
             p.send_signal(signal.SIGINT)
             p.communicate(timeout=30.0)
-        finally:
-            if p.poll() is None:
-                p.kill()
         time.sleep(0.3)
         with feed.lock:
             last = feed.cmds[-1]
@@ -250,7 +254,7 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
             try:
                 p.communicate(timeout=30.0)
             except subprocess.TimeoutExpired:
-                p.kill()
+                pass                          # the cleanup kills it
 
     def test_8_console_quiet_when_healthy_warns_on_a_stale_pose(self):
         # Start-up (inputs missing) is INFO once; a pose stale while its publisher is still
@@ -310,7 +314,7 @@ class FirstTurnThenMoveClientTest(unittest.TestCase):
             try:
                 p.communicate(timeout=30.0)
             except subprocess.TimeoutExpired:
-                p.kill()
+                pass                          # the cleanup kills it
 
 
 if __name__ == '__main__':

@@ -17,14 +17,14 @@ import yaml
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'test'))
 from bad_configs import default_config  # noqa: E402
 
-from formation_testbed.roslaunch_process import free_port, stop_roslaunch  # noqa: E402
+from formation_common.processes import free_port, started  # noqa: E402
 
 
 # The whole launch from `roslaunch` to its end: a master, the parameters, six processes, the
 # refusing node's start-up and fatal, then the stop of all. Measured on this 2-core machine
 # beside other test suites (load average 17-28): 7.7-36 s, typically 12-18 s. A launch that
-# does not stop by itself never ends; 60 s tells the two apart with room for a loaded machine.
-LIMIT = 60.0
+# does not stop by itself never ends; 120 s (over 3x the loaded machine's 36 s) tells the two apart.
+LIMIT = 120.0
 
 
 def run_launch(case, args, limit=LIMIT):
@@ -33,14 +33,12 @@ def run_launch(case, args, limit=LIMIT):
     env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port())
     t0 = time.monotonic()
     with tempfile.TemporaryFile('w+') as out:
-        p = subprocess.Popen(['roslaunch', 'formation_stabilization', 'square.launch', 'real_time_factor:=5'] + args,
-                             env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
-        try:
-            p.wait(timeout=limit)
-        except subprocess.TimeoutExpired:
-            pass
-        finally:
-            stop_roslaunch(p, timeout=5.0)
+        with started(['roslaunch', 'formation_stabilization', 'square.launch', 'real_time_factor:=5'] + args,
+                     env=env, stdout=out, stderr=subprocess.STDOUT, stop_timeout=5.0) as p:
+            try:
+                p.wait(timeout=limit)
+            except subprocess.TimeoutExpired:
+                pass
         out.seek(0)
         text = out.read()
     took = time.monotonic() - t0

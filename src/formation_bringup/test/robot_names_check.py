@@ -17,6 +17,7 @@ from geometry_msgs.msg import Twist
 from std_srvs.srv import SetBool
 
 from headless_turtlesim.kinematics import WORLD
+from formation_common.processes import run
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
 
@@ -163,15 +164,14 @@ class RobotNames(unittest.TestCase):
                 (['_agents:=[turtle8, turtle8]'], ['~agents']),
                 (['_agents:=[turtle8]', '_tick:=sometimes'], ['~tick']),
                 (['_agents:=[turtle8]', '_intra_process:=maybe'], ['~intra_process'])):
-            p = subprocess.Popen(['rosrun', 'formation_bringup', 'robot_nodes', '__name:=robot_nodes_bad']
-                                 + args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
-                                 universal_newlines=True)
             try:
-                out, _ = p.communicate(timeout=60.0)
+                r = run(['rosrun', 'formation_bringup', 'robot_nodes', '__name:=robot_nodes_bad'] + args,
+                        timeout=60.0, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                        universal_newlines=True)
             except subprocess.TimeoutExpired:
-                p.kill()
                 self.fail('robot_nodes with %s did not exit' % args)
-            self.assertEqual(p.returncode, 1, out)
+            out = r.stdout
+            self.assertEqual(r.returncode, 1, out)
             for name in names:
                 self.assertIn(name, out)
 

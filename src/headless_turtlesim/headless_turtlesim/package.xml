@@ -19,6 +19,7 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>formation_common</test_depend>   <!-- processes: test_shutdown stops its launch on every way out -->
   <test_depend>rosgraph</test_depend>
   <test_depend>rosservice</test_depend>
   <test_depend>rostopic</test_depend>

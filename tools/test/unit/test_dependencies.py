@@ -20,12 +20,12 @@ import importlib.util
 import os
 import re
 import shutil
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
 import pytest
 
+from formation_common.processes import run
 from source_files import ROOT, SKIP_DIRS, imports, python_files
 
 
@@ -81,7 +81,7 @@ def dpkg_owners(paths):
     loaded machine), and remembers them."""
     todo = sorted({q for p in paths for q in (p, os.path.realpath(p))} - set(_OWNERS))
     if todo:
-        r = subprocess.run(['dpkg', '-S'] + todo, capture_output=True, text=True)
+        r = run(['dpkg', '-S'] + todo, timeout=600, capture_output=True, text=True)
         for line in r.stdout.splitlines():
             if ': ' not in line or line.startswith('diversion '):
                 continue
@@ -132,10 +132,10 @@ def install_closure():
     holds by accident (on Debian 12 ``python3-matplotlib`` happens to bring ``g++`` through
     ``python3-fonttools`` and ``python3-scipy``) and breaks when a package's Depends change.
     """
-    listed = subprocess.run([os.path.join(ROOT, 'tools', 'install-deps.sh'), '--list'],
-                            check=True, capture_output=True, text=True).stdout.split()
-    q = subprocess.run(['dpkg-query', '-W', '-f=${Package}\t${Provides}\t${Depends}, '
-                        '${Pre-Depends}\n'], check=True, capture_output=True, text=True)
+    listed = run([os.path.join(ROOT, 'tools', 'install-deps.sh'), '--list'], timeout=120,
+                 check=True, capture_output=True, text=True).stdout.split()
+    q = run(['dpkg-query', '-W', '-f=${Package}\t${Provides}\t${Depends}, '
+             '${Pre-Depends}\n'], timeout=300, check=True, capture_output=True, text=True)
     depends, providers = {}, {}
     for line in q.stdout.splitlines():
         pkg, provides, deps = line.split('\t')

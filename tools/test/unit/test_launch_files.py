@@ -3,13 +3,13 @@ the public args of the workspace's interface contract are on every launch file. 
 (INTERFACE.md) is not in this repository: it is kept in the team's shared folder beside it;
 PUBLIC below lists the launch args it names."""
 import os
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import sync_launch_args  # noqa: E402
+from formation_common.processes import run  # noqa: E402
 
 # The interface contract's "Launch" section (outside the repository): the args users rely on,
 # on every launch file
@@ -22,8 +22,8 @@ def declared(path):
 
 
 def test_wrappers_are_in_sync_with_formation_launch():
-    r = subprocess.run([sys.executable, os.path.join(ROOT, 'tools', 'sync_launch_args.py'), '--check'],
-                       capture_output=True, text=True)
+    r = run([sys.executable, os.path.join(ROOT, 'tools', 'sync_launch_args.py'), '--check'], timeout=120,
+            capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
 
 

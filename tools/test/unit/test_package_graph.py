@@ -48,8 +48,10 @@ ALLOWED = {
     'bringup': {'bringup', 'testbed', 'formation', 'safety', 'robot', 'simulator', 'common', 'messages'},
     'tests': set(ROLE.values()),
 }
-# what a package's tests may use besides: turtlesim's kinematics and world, the simulator to drive
-TEST_ALLOWED = {'robot': {'simulator'}, 'safety': {'simulator'}, 'formation': {'simulator'}}
+# what a package's tests may use besides: turtlesim's kinematics and world, the simulator to drive;
+# the simulator's tests, formation_common.processes (a launch stopped on every way out)
+TEST_ALLOWED = {'robot': {'simulator'}, 'safety': {'simulator'}, 'formation': {'simulator'},
+                'simulator': {'common'}}
 # (from, to): run-time edges allowed against the layering, each for a reason given in package.xml
 ENTRY_EDGES = {('formation_stabilization', 'formation_bringup')}
 

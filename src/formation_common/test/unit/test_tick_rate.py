@@ -22,18 +22,27 @@ def sim_clock():
     rospy.rostime._rostime_current, rospy.rostime._rostime_initialized = saved
 
 
-def run_clock(set_time, ticks, n_steps, late=False):
+def run_clock(set_time, ticks, n_steps, late=False, expect=None):
     """Steps a clock of STEP; returns the time each tick saw. ``late``: after each tick the
-    sleeper works on until the clock has moved one step more before it sleeps again."""
+    sleeper works on until the clock has moved one step more before it sleeps again.
+
+    No wall-clock sleep stands in for synchronisation: at a step that reaches the next expected
+    tick (``expect``, default EXPECTED), the stepper waits (up to 5 s) for the sleeper to record
+    a tick before it steps on; between those it steps at once (a sleeper that misses a clock
+    would record a later time, and the comparison fails)."""
+    expect = EXPECTED if expect is None else expect
     rate = TickRate(20.0)
     seen = []
+    cond = threading.Condition()
     done = threading.Event()
 
     def loop():
         for _ in range(ticks):
             rate.sleep()
             t = rospy.rostime.get_rostime()
-            seen.append(round(t.to_sec(), 3))
+            with cond:
+                seen.append(round(t.to_sec(), 3))
+                cond.notify_all()
             while late and rospy.rostime.get_rostime() == t:
                 time.sleep(0.001)
         done.set()
@@ -43,8 +52,11 @@ def run_clock(set_time, ticks, n_steps, late=False):
         if done.is_set():
             break
         set_time(k * STEP)
-        time.sleep(0.01)       # the sleeper wakes and records before the next step
-    th.join(2.0)
+        with cond:
+            n = len(seen)
+            if n < len(expect) and k * STEP >= expect[n] - 1e-9:
+                cond.wait_for(lambda: len(seen) > n, timeout=5.0)
+    th.join(5.0)
     return seen
 
 

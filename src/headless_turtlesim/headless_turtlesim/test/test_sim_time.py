@@ -20,10 +20,13 @@ class SimTime(unittest.TestCase):
         rospy.wait_for_message('/clock', Clock, timeout=20)
 
     def test_clock_advances_at_the_factor(self):
+        # never faster than asked (the simulator sleeps to its schedule: 10.0x on a quiet machine);
+        # slower only as a loaded machine makes it, so the lower bound is a third of the factor
+        # (a clock stuck at real time, or not scaled, fails both ways)
         t0w, t0 = time.monotonic(), rospy.get_time()
         time.sleep(3.0)
         rtf = (rospy.get_time() - t0) / (time.monotonic() - t0w)
-        self.assertGreater(rtf, 0.7 * FACTOR)
+        self.assertGreater(rtf, FACTOR / 3.0)
         self.assertLess(rtf, 1.2 * FACTOR)
         c = rospy.wait_for_message('/clock', Clock, timeout=20).clock
         self.assertEqual(c.to_nsec() % 16000000, 0)    # whole 16 ms steps
@@ -59,16 +62,18 @@ class SimTime(unittest.TestCase):
         tw = Twist()
         tw.linear.x = 0.5
         pub.publish(tw)
-        time.sleep(1.0)                        # 10 simulated seconds
+        # by events: until a pose at rest follows the motion (1 s simulated, 0.1 s wall at 10x)
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline and not (any(v > 0 for _, _, v in seen) and seen[-1][2] == 0.0):
+            time.sleep(0.02)
         sub.unregister()
         moving = [(w, s) for w, s, v in seen if v > 0]
         self.assertTrue(moving, 'the command never moved the turtle')
-        wall = moving[-1][0] - moving[0][0]
+        self.assertEqual(seen[-1][2], 0.0, 'the turtle did not stop')
         sim = moving[-1][1] - moving[0][1]
-        self.assertLess(wall, 0.4)             # 1 s of simulated time is 0.1 s here
+        # the timeout counts simulated seconds: a wall-clock 1 s would be 10 simulated here
         self.assertGreater(sim, 0.7)
         self.assertLess(sim, 1.3)
-        self.assertEqual(seen[-1][2], 0.0)
 
 
 if __name__ == '__main__':

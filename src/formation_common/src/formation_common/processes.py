@@ -1,0 +1,186 @@
+"""Running processes from tests, scripts and benchmarks so that none is left behind: a private
+master on a free port, a clean stop of a whole launch, and waiting for it to be up.
+
+Every test that starts a process goes through ``started`` (a context manager: the process, its
+session and every descendant are stopped on every way out of the block, a failed assertion, a
+timeout, Ctrl-C or rostest's SIGTERM included) or ``run`` (the same for a command waited for,
+with a timeout); ``tools/test/unit/test_no_stray_processes.py`` fails on a test that calls
+``subprocess`` itself. roslaunch starts every node in a session of its own, so neither the
+launch's session nor its process group holds them: the tree of parent links does, found from
+/proc while roslaunch lives.
+"""
+import contextlib
+import os
+import signal
+import socket
+import subprocess
+import time
+
+
+def free_port():
+    """A TCP port free on the loopback interface now (for a private ROS master)."""
+    s = socket.socket()
+    s.bind(('127.0.0.1', 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def start_roslaunch(args, quiet=False):
+    """Starts ``roslaunch ARGS`` on a private master (a free port; roslaunch starts the master)
+    in a session of its own; returns the Popen. Sets ROS_MASTER_URI in this process too, so
+    that a rospy client here talks to that master."""
+    os.environ['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % free_port()
+    out = subprocess.DEVNULL if quiet else None
+    _terminate_is_exit()
+    return subprocess.Popen(['roslaunch', '--disable-title'] + list(args), start_new_session=True,
+                            stdout=out, stderr=out)
+
+
+def _process_table():
+    """{pid: (parent pid, start time in clock ticks, state)} of every process, from /proc."""
+    table = {}
+    for d in os.listdir('/proc'):
+        if not d.isdigit():
+            continue
+        try:
+            with open('/proc/%s/stat' % d) as f:
+                stat = f.read()
+        except OSError:       # gone meanwhile
+            continue
+        fields = stat[stat.rindex(')') + 2:].split()   # the command name may hold spaces
+        table[int(d)] = (int(fields[1]), int(fields[19]), fields[0])
+    return table
+
+
+def launch_processes(pid):
+    """The live processes of the launch whose roslaunch is ``pid``: roslaunch itself and its
+    descendants (nodes, a nested roslaunch's nodes, the master), as a set of (pid, start time).
+
+    roslaunch starts every node in a session of its own (setsid), so neither the launch's
+    session nor its process group holds them: the parent links do, while roslaunch lives.
+    The start time tells a process from a later one that reused its pid."""
+    table = _process_table()
+    children = {}
+    for p, (ppid, _, _) in table.items():
+        children.setdefault(ppid, []).append(p)
+    out, todo = set(), [pid]
+    while todo:
+        p = todo.pop()
+        if p in table and table[p][2] != 'Z':
+            out.add((p, table[p][1]))
+        todo.extend(children.get(p, ()))
+    return out
+
+
+def alive(processes):
+    """Those of ``processes`` (from launch_processes) still running."""
+    table = _process_table()
+    return {(p, t) for p, t in processes if p in table and table[p][1] == t and table[p][2] != 'Z'}
+
+
+def kill_all(processes):
+    """SIGKILL to every one of ``processes`` still running."""
+    for pid, _ in alive(processes):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
+def stop_roslaunch(proc, timeout=20.0):
+    """Ctrl-C to the whole launch (as a terminal does), then SIGKILL whatever of it is left
+    after ``timeout`` s, nodes included."""
+    stop_tree(proc, timeout=timeout)
+
+
+def stop_tree(proc, interrupt=True, timeout=20.0):
+    """Stops ``proc`` (a Popen started in a session of its own) and every process it started:
+    SIGINT to its process group (Ctrl-C in a terminal; ``interrupt`` False: straight to SIGKILL),
+    ``timeout`` s for it to end, then SIGKILL to whatever of its session, group or descendants
+    is left. Returns its exit code."""
+    # the tree while it lives (once it has ended, its children belong to init, and its pid may
+    # be another process's)
+    procs = launch_processes(proc.pid) if proc.poll() is None else set()
+    if proc.poll() is None and interrupt:
+        try:
+            os.killpg(proc.pid, signal.SIGINT)
+            proc.wait(timeout=timeout)
+        except (ProcessLookupError, subprocess.TimeoutExpired):
+            pass
+    procs |= launch_processes(proc.pid) if proc.poll() is None else set()
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    kill_all(procs)
+    return proc.wait()
+
+
+def _terminate_is_exit():
+    """rostest (and roslaunch) end a test past its time-limit with SIGINT, then SIGTERM: make
+    SIGTERM unwind the stack too, so the ``finally`` of every ``started`` runs. Only in the
+    main thread, and only where SIGTERM still has its default action."""
+    import threading
+    if threading.current_thread() is threading.main_thread() and \
+            signal.getsignal(signal.SIGTERM) in (signal.SIG_DFL, None):
+        def _exit(signum, frame):
+            raise SystemExit(128 + signum)
+        signal.signal(signal.SIGTERM, _exit)
+
+
+@contextlib.contextmanager
+def started(args, interrupt=True, stop_timeout=20.0, **popen):
+    """``with started([...]) as proc:`` a Popen of ``args`` in a session of its own; on leaving
+    the block, however it is left, ``stop_tree`` stops it and all it started (``interrupt``:
+    SIGINT first, as a terminal's Ctrl-C, for a clean roslaunch shutdown)."""
+    _terminate_is_exit()
+    proc = subprocess.Popen(list(args), start_new_session=True, **popen)
+    try:
+        yield proc
+    finally:
+        stop_tree(proc, interrupt=interrupt, timeout=stop_timeout)
+
+
+def run(args, timeout, check=False, **popen):
+    """``subprocess.run`` for tests: waits up to ``timeout`` s for ``args`` (in a session of its
+    own) and returns a CompletedProcess; on a timeout, or any exception, it and everything it
+    started are killed first (then subprocess.TimeoutExpired is raised). ``check``,
+    ``capture_output`` and ``text`` as subprocess.run's."""
+    if popen.pop('capture_output', False):
+        popen['stdout'], popen['stderr'] = subprocess.PIPE, subprocess.PIPE
+    with started(args, interrupt=False, **popen) as proc:
+        try:
+            out, err = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            stop_tree(proc, interrupt=False)
+            out, err = proc.communicate()
+            raise subprocess.TimeoutExpired(args, timeout, output=out, stderr=err)
+        if check and proc.returncode:
+            raise subprocess.CalledProcessError(proc.returncode, args, out, err)
+        return subprocess.CompletedProcess(args, proc.returncode, out, err)
+
+
+@contextlib.contextmanager
+def roslaunch(args, quiet=False):
+    """``with roslaunch([...]) as proc:`` start_roslaunch, and stop_roslaunch on leaving."""
+    proc = start_roslaunch(args, quiet=quiet)
+    try:
+        yield proc
+    finally:
+        stop_roslaunch(proc)
+
+
+def wait_for_launch(proc, param='/use_sim_time', timeout=60.0):
+    """Waits until the launch's master is up with its parameters loaded (``param`` set), so that
+    a rospy client initialised afterwards picks up /use_sim_time. False on timeout or exit."""
+    import rosgraph
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            if rosgraph.Master('/wait_for_launch').hasParam(param):
+                return True
+        except Exception:  # master not up yet
+            pass
+        time.sleep(0.1)
+    return False
