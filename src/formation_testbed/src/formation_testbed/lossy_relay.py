@@ -7,15 +7,13 @@ Private parameters:
     ~max_delay  largest lag, seconds of ROS time (0.3)
     ~seed       random seed (0), mixed with the node's namespace so that agents differ
 """
-import collections
 import sys
-import threading
 import zlib
 
 import rospy
 from geometry_msgs.msg import PoseStamped
 
-from formation_testbed.lossy_link import LossyLink
+from formation_testbed.lossy_link import LossyLink, LossyRelay
 
 
 def main():
@@ -27,34 +25,20 @@ def main():
     except (TypeError, ValueError) as e:
         rospy.logfatal('lossy_relay: bad parameter: %s' % e)
         sys.exit(1)
-    # The link delivers in order (release times never decrease), so the queue's head is always
-    # the next message due: one thread sleeps (ROS time, woken by the clock) until it is.
-    queue, cond = collections.deque(), threading.Condition()
+    relay = LossyRelay(link)
     pub = rospy.Publisher('out', PoseStamped, queue_size=10)
-
-    def on_msg(msg):
-        with cond:
-            release = link.admit(rospy.get_time())
-            if release is not None:
-                queue.append((release, msg))
-                cond.notify()
-    rospy.Subscriber('in', PoseStamped, on_msg, queue_size=10)
+    rospy.Subscriber('in', PoseStamped, lambda msg: relay.offer(msg, rospy.get_time()), queue_size=10)
     rospy.loginfo('lossy_relay: %s -> %s, drop %.0f %%, lag up to %.3f s' % (
         rospy.resolve_name('in'), rospy.resolve_name('out'), 100 * link.drop, link.max_delay))
-    while not rospy.is_shutdown():
-        with cond:
-            while not queue and not rospy.is_shutdown():
-                cond.wait(1.0)          # woken by the next message; the 1 s only re-checks shutdown
-            if not queue:
-                break
-            release, msg = queue[0]
+
+    def sleep(dt):
+        """ROS time; False at shutdown."""
         try:
-            rospy.sleep(release - rospy.get_time())
+            rospy.sleep(dt)
         except rospy.ROSTimeMovedBackwardsException:
             pass                        # a simulator restart: deliver what is queued now
         except rospy.ROSInterruptException:
-            break
-        with cond:
-            queue.popleft()
-        pub.publish(msg)
+            return False
+        return True
+    relay.run(pub.publish, rospy.get_time, sleep, lambda: not rospy.is_shutdown())
     rospy.loginfo('lossy_relay: dropped %d of %d' % (link.dropped, link.sent))

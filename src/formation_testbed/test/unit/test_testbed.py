@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from formation_testbed.lossy_link import LossyLink
+from formation_testbed.lossy_link import LossyLink, LossyRelay
 from formation_testbed.placement import spawn_poses
 from formation_testbed.series import drive_away_target, top_left_slot
 from headless_turtlesim.kinematics import WORLD
@@ -27,6 +27,54 @@ def test_lossy_link_is_seeded_and_refuses_bad_values():
     for drop, delay in [(1.0, 0.1), (-0.1, 0.1), (0.2, -1.0), (0.2, float('inf'))]:
         with pytest.raises(ValueError):
             LossyLink(drop, delay)
+
+
+def test_lossy_relay_publishes_only_what_the_link_delivers():
+    """What leaves the relay node (LossyRelay: the subscriber's callback in, the loop that
+    publishes out, driven here with a fake clock, sleep and publisher; a pose every 16 ms) is
+    what comes in less the lost ones: ~80 % at drop 0.2, in order, each at its release time,
+    within max_delay of its arrival. (LossyLink's own counter alone would not see a link that
+    counts a drop and delivers the message anyway.)"""
+    relay = LossyRelay(LossyLink(0.2, 0.3, seed=4))
+    n, clock, arrived, out = 5000, [0.0], {}, []
+
+    def arrive(until):
+        """Offers every message that arrives by ``until``, each at its arrival time."""
+        k = len(arrived)
+        while k < n and k * 0.016 <= until:
+            clock[0] = arrived[k] = k * 0.016
+            relay.offer(k, clock[0])
+            k += 1
+
+    def running():
+        while not relay.queue and len(arrived) < n:
+            arrive(len(arrived) * 0.016)        # nothing queued: the clock jumps to the next arrival
+        return bool(relay.queue)
+
+    def sleep(dt):
+        target = clock[0] + max(dt, 0.0)
+        arrive(target)
+        clock[0] = target
+        return True
+    relay.run(lambda msg: out.append((msg, clock[0])), lambda: clock[0], sleep, running)
+    assert len(arrived) == relay.link.sent == n
+    got = [msg for msg, _ in out]
+    assert len(got) == n - relay.link.dropped, 'published %d of %d, the link dropped %d' % (
+        len(got), n, relay.link.dropped)
+    assert len(got) / n == pytest.approx(0.8, abs=0.02)
+    assert got == sorted(set(got))                      # in order, none twice
+    assert all(arrived[msg] <= t <= arrived[msg] + 0.3 for msg, t in out)
+
+
+def test_lossy_relay_stops_at_shutdown():
+    """sleep() says shutdown (rospy's ROSInterruptException in the node): the message it waited
+    for is not published, nor any after it."""
+    relay = LossyRelay(LossyLink(0.0, 0.1, seed=1))
+    for k in range(3):
+        relay.offer(k, 0.0)
+    out = []
+    relay.run(out.append, lambda: 0.0, lambda dt: not out, lambda: True)
+    assert out == [0]
 
 
 def test_spawn_poses_are_seeded_inside_and_apart():
