@@ -52,17 +52,28 @@ def test_agent_update_is_a_row_of_update(problem, sparse):
 
 
 def test_agent_step_uses_only_relative_positions():
-    """The displacement does not change when the whole team is translated (a relative sensor
-    sees the same), and an agent with no neighbours stays where it is."""
-    w = {1: THIRD, 2: THIRD, 3: THIRD}
-    b = alg.b_matrix(A4, SQUARE)[0]
-    rel = {j: SQUARE[j] * 1.7 - [0.3, 0.2] for j in w}
-    assert np.allclose(alg.agent_step(rel, w, b, 0.25), alg.agent_step(dict(rel), w, b, 0.25))
+    """Every position translated (by 0, a few metres, a kilometre): each agent's displacement
+    is the same (a relative sensor sees the same) and is equation (1)'s, computed here directly
+    from the module's matrix form P' = (1 - h) P + h D_out^-1 (A P + (L Z*) R^T) with numpy, on a
+    weighted directed graph with a rotation; its goal moves with the team; an agent with no
+    neighbours stays where it is."""
+    a = np.array([[0.0, 0.5, 2.0, 0.0], [1.0, 0.0, 0.0, 0.3], [0.0, 0.7, 0.0, 1.2], [0.4, 0.0, 0.9, 0.0]])
+    h, r = 0.25, alg.rotation_2d(0.7)
+    d = a.sum(axis=1)
+    b = (np.diag(d) - a) @ SQUARE                      # L Z*, equation (2)
     p = np.array([[1.0, 2.0], [4.0, 1.0], [3.0, 3.0], [0.5, 5.0]])
-    shift = np.array([10.0, -3.0])
-    g1 = alg.agent_update(p[0], {j: p[j] - p[0] for j in w}, w, b, 0.25)
-    g2 = alg.agent_update(p[0] + shift, {j: (p[j] + shift) - (p[0] + shift) for j in w}, w, b, 0.25)
-    assert np.allclose(g2 - g1, shift)
+    want = (1 - h) * p + h * (a @ p + b @ r.T) / d[:, None] - p
+    assert np.abs(want).min() > 0.05                   # every agent moves, in x and y
+    for shift in ([0.0, 0.0], [10.0, -3.0], [-250.5, 1000.0]):
+        q = p + shift
+        moved = (1 - h) * q + h * (a @ q + b @ r.T) / d[:, None] - q
+        assert np.allclose(moved, want, rtol=0, atol=1e-9)
+        for i in range(4):
+            w = {int(j): a[i, j] for j in np.flatnonzero(a[i])}
+            rel = {j: q[j] - q[i] for j in w}
+            assert np.allclose(alg.agent_step(rel, w, b[i], h, r), want[i], rtol=0, atol=1e-9), (shift, i)
+            assert np.allclose(alg.agent_update(q[i], rel, w, b[i], h, r), q[i] + want[i], rtol=0, atol=1e-9)
+    assert np.array_equal(alg.agent_step({}, {}, [1.0, 2.0], 0.25, r), [0.0, 0.0])
     assert np.array_equal(alg.agent_update(p[0], {}, {}, [0.0, 0.0], 0.25), p[0])
 
 
