@@ -29,6 +29,7 @@ class Faults(unittest.TestCase):
         cls.positions = START.copy()
         cls.silent = set()
         cls.goals, cls.goal_times, cls.logs = {}, {}, []
+        cls.goal_log = []                  # (wall time, agent, x, y) of every goal received
         for i, a in enumerate(AGENTS):
             rospy.Subscriber('/%s/goal' % a, PoseStamped, cls._on_goal, i)
         cls.levelled = []                  # (level, msg) of every /rosout message
@@ -44,6 +45,7 @@ class Faults(unittest.TestCase):
         with cls.lock:
             cls.goals[i] = (msg.pose.position.x, msg.pose.position.y)
             cls.goal_times[i] = time.monotonic()
+            cls.goal_log.append((cls.goal_times[i], i) + cls.goals[i])
 
     @classmethod
     def pose(cls, x, y, frame='world', stamp=None):
@@ -105,21 +107,39 @@ class Faults(unittest.TestCase):
         return any(all(w in m for w in words) for m in list(self.logs))
 
     def test_1_bad_poses_are_ignored(self):
+        """No goal computed from a bad pose is ever published: every goal from the first bad pose
+        on is the one the good poses give. (Waiting until the goals are right again would not
+        see it: the next good pose, 50 ms later, overwrites a bad one the node took.)"""
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
         pub = self.pubs[0]
-        bad = [self.pose(float('nan'), 1.0), self.pose(1.0, float('inf')), self.pose(20.0, 3.0),
-               self.pose(-0.5, 3.0), self.pose(4.0, 4.0, frame='map')]
-        # The node keeps only the newest robot_pose (queue_size 1): under load a bad pose can be
-        # overtaken by the next good one before its callback runs, so send them until each
-        # warning is in, rather than a fixed number of times.
+        # each stamped as it is sent: one stamped 1 s before would make turtle0 silent (stale)
+        bad = [(float('nan'), 1.0), (1.0, float('inf')), (20.0, 3.0), (-0.5, 3.0), (4.0, 4.0, 'map')]
+        # turtle0's regular poses paused around each bad one: the node keeps only the newest
+        # robot_pose (queue_size 1), and a good pose right behind a bad one could replace it
+        # before its callback ran, or before a tick (10 Hz) used it. Alone for 0.3 s, the bad
+        # pose meets 3 ticks; turtle0 silent that long is still under the stale_timeout (1 s).
         wanted = ['non-finite', 'outside the workspace', "frame 'map'"]
-        deadline = time.monotonic() + 15.0
+        start = time.monotonic()
+        deadline = start + 15.0
         while time.monotonic() < deadline and not all(self.seen(w) for w in wanted):
-            for m in bad:
-                pub.publish(m)
-                time.sleep(0.01)
-            time.sleep(0.05)
-        self.assertLess(self.wait_goals(self.expect()), 1e-9, 'a bad pose reached the goals')
+            for b in bad:
+                self.change(silent={'turtle0'})
+                time.sleep(0.15)                    # no regular pose of turtle0 still on its way
+                pub.publish(self.pose(*b))
+                time.sleep(0.3)
+                with self.lock:
+                    Faults.silent = set()
+                time.sleep(0.2)
+        self.assertLess(self.wait_goals(self.expect()), 1e-9)
+        expect = self.expect()
+        time.sleep(0.3)                             # the goals of the last ticks in too
+        with self.lock:
+            since = [(i, x, y) for t, i, x, y in self.goal_log if t >= start]
+        self.assertGreater(len(since), 4)
+        wrong = ['%s (%.3f, %.3f), not (%.3f, %.3f)' % (AGENTS[i], x, y, expect[i][0], expect[i][1])
+                 for i, x, y in since if not math.hypot(x - expect[i][0], y - expect[i][1]) < 1e-9]
+        self.assertFalse(wrong, 'goals computed from a bad pose were published (of %d since the first '
+                         'bad pose): %s' % (len(since), '; '.join(wrong[:8])))
         for w in wanted:
             self.assertTrue(self.wait_log(w), w)
 
