@@ -22,11 +22,10 @@ from formation_testbed.spawn_agents import at_default_pose  # noqa: E402
 
 VICTIMS = ['/turtle2/first_turn_then_move', '/turtle0/pose_conv', '/formation_stabilization', '/turtlesim']
 SIMULATOR = '/turtlesim'
-# Poses of one agent this far apart in wall time, after mark(), come from two simulators: the
-# running one publishes every 1.6 ms (16 ms steps at 10x), a restart takes a new process. Once
-# the restart took only 0.43 s (the simulator killed at 46.057 s, the new one moving turtle1
-# back at 46.648 s), under the 0.5 s this was, and turtle1 was never seen restored.
-GAP = 0.1
+# Which simulator a pose comes from is told by the publisher of its connection (the node's
+# XML-RPC URI: a new process registers at another), not by a pause in the poses: that once took
+# a 0.1 s gap for the restart, and the simulator's pacing holds a step 0.25 s wall (creep) when a
+# controller is late, so a stall could pass for a restart and both poses come from one process.
 # m: spawn_agents puts each turtle at the last pose it heard of, which can be one simulator step
 # (8 mm at most) before the last one this test heard of.
 RESTORE_TOL = 0.02
@@ -61,33 +60,45 @@ def kill_and_await_respawn(test, node, timeout):
 
 
 class Poses:
-    """After ``mark()``, each agent's last pose from the simulator that dies and its first from the
-    restarted one: the first after a gap of GAP wall seconds, turtlesim's default pose excepted
-    (a restarted simulator's own turtle1, before spawn_agents moves it)."""
+    """Each agent's last pose from the simulator at the URI given to ``mark()`` (the one about
+    to be killed) and its first from a simulator at another URI (the restarted one), turtlesim's
+    default pose excepted (a restarted simulator's own turtle1, before spawn_agents moves it)."""
 
     def __init__(self, agents):
         self.lock = threading.Lock()
-        self.marked = False
-        self.latest, self.when = {}, {}        # each agent's latest pose and its wall time
+        self.old = None                        # the killed simulator's URI, once marked
+        self.latest = {}                       # each agent's latest pose and its publisher's URI
         self.before, self.after = {}, {}
-        self.subs = [rospy.Subscriber('/%s/pose' % a, Pose, self._on_pose, a) for a in agents]
+        self.subs = {a: rospy.Subscriber('/%s/pose' % a, Pose, self._on_pose, a) for a in agents}
+
+    def _publisher(self, msg, name):
+        """The URI of the node that published ``msg`` (None: its connection is gone): rospy gives
+        each message its connection's header, and each connection its publisher's URI."""
+        header = getattr(msg, '_connection_header', None)
+        for c in self.subs[name].impl.connections:     # replaced, not changed, on a new connection
+            if c.header is header:
+                return c.endpoint_id
+        return None
 
     def _on_pose(self, msg, name):
-        now = time.monotonic()
+        uri = self._publisher(msg, name)
         with self.lock:
-            if self.marked and name not in self.before and now - self.when.get(name, now) >= GAP:
-                self.before[name] = self.latest[name]     # the dead simulator's last word
-            if (name in self.before and name not in self.after
-                    and not at_default_pose(msg.x, msg.y, msg.theta)):
+            self.latest[name] = ((msg.x, msg.y), uri)
+            if self.old is None or name in self.after:
+                return
+            if uri == self.old:
+                self.before[name] = (msg.x, msg.y)        # the dead simulator's last word, so far
+            elif uri is not None and name in self.before and not at_default_pose(msg.x, msg.y, msg.theta):
                 self.after[name] = (msg.x, msg.y)
-            self.latest[name], self.when[name] = (msg.x, msg.y), now
 
-    def mark(self):
-        """Starts watching for a restart: call just before killing the simulator."""
+    def mark(self, uri):
+        """Starts watching for a restart of the simulator at ``uri``: call just before killing it.
+        Returns the agents last heard of from it."""
         with self.lock:
-            self.marked = True
-            self.before, self.after = {}, {}
-            return sorted(self.latest)
+            self.old = uri
+            self.before = {a: p for a, (p, u) in self.latest.items() if u == uri}
+            self.after = {}
+            return sorted(self.before)
 
     def restored(self):
         """{agent: (pose before, pose after)} of the agents seen on both sides of the restart."""
@@ -107,7 +118,7 @@ class Respawn(unittest.TestCase):
         poses = Poses(agents)
         for node in VICTIMS:
             if node == SIMULATOR:
-                self.assertEqual(poses.mark(), sorted(agents))
+                self.assertEqual(poses.mark(rosgraph.Master('/respawn_check').lookupNode(node)), sorted(agents))
             kill_and_await_respawn(self, node, 30.0)
             if node == SIMULATOR:
                 self.check_restored(poses, agents)
@@ -121,8 +132,9 @@ class Respawn(unittest.TestCase):
             back = poses.restored()
             if len(back) == len(agents):
                 break
+            # (a restarted simulator at the dead one's URI, port and all, would end here too)
             self.assertLess(time.monotonic(), deadline, 'after the restart no pose (but the default one) '
-                            'from %s' % ', '.join(sorted(set(agents) - set(back))))
+                            'from the new simulator for %s' % ', '.join(sorted(set(agents) - set(back))))
             time.sleep(0.1)
         for name in agents:
             rospy.loginfo('%s: (%.3f, %.3f) before the restart, (%.3f, %.3f) after'
