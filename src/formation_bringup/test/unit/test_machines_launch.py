@@ -4,11 +4,10 @@ each robot given exactly its row of config/default.yaml."""
 import os
 
 import pytest
+import roslaunch.config   # a dependency (package.xml): missing, the module fails, it is not skipped
 import yaml
 
-roslaunch = pytest.importorskip('roslaunch')
-
-from formation_stabilization import config, distributed  # noqa: E402
+from formation_stabilization import config, distributed
 
 PKG = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..')
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']

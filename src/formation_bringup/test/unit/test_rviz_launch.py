@@ -4,6 +4,8 @@ import os
 import sys
 
 import pytest
+import roslaunch.config   # a dependency (package.xml): missing, the module fails, it is not skipped
+import rospkg
 import yaml
 
 from formation_stabilization import markers
@@ -18,17 +20,17 @@ LAUNCH_FILES = [os.path.join(ENTRY, f) for f in ('square.launch', 'line.launch')
 
 
 def load_launch(path, *args):
-    """The roslaunch config of ``path`` with ``args`` (name:=value), as roslaunch would build it."""
-    roslaunch_config = pytest.importorskip('roslaunch.config')
+    """The roslaunch config of ``path`` with ``args`` (name:=value), as roslaunch would build it.
+    The workspace not sourced is a failure, not a skip (pytest would exit 0 having tested nothing)."""
     try:
-        import rospkg
         rospkg.RosPack().get_path('formation_stabilization')
-    except Exception:
-        pytest.skip('the workspace is not sourced (devel/setup.bash)')
+    except rospkg.ResourceNotFound:
+        pytest.fail('the workspace is not sourced (source devel/setup.bash): no formation_stabilization '
+                    'on ROS_PACKAGE_PATH=%r' % os.environ.get('ROS_PACKAGE_PATH'))
     saved = sys.argv
     sys.argv = ['roslaunch', path] + list(args)
     try:
-        return roslaunch_config.load_config_default([path], None, verbose=False)
+        return roslaunch.config.load_config_default([path], None, verbose=False)
     finally:
         sys.argv = saved
 

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp    # python3-scipy is a dependency (package.xml): missing is a failure, not a skip
 from hypothesis import given, settings, strategies as st
 
 from formation_stabilization import algorithm as alg
@@ -77,7 +78,6 @@ def test_graph_edges_of_a_digraph_are_arrows_from_the_sensing_agent():
 
 
 def test_graph_edges_take_a_sparse_matrix():
-    sp = pytest.importorskip('scipy.sparse')
     a = np.zeros((3, 3))
     a[1, 0] = a[2, 1] = 1.0
     assert sorted(mk.graph_edges(sp.csr_matrix(a))) == [(1, 0, True), (2, 1, True)]
