@@ -76,6 +76,10 @@ def test_pose_problem():
     assert config.pose_problem(12.0, 2.0, 'world', 'world', (0, 0, 11, 11)) == (
         'workspace', '(12.000, 2.000): outside the workspace [0, 0, 11, 11]')
     assert config.pose_problem(2.0, -0.1, 'world', 'world', (0, 0, 11, 11))[0] == 'workspace'
+    # a workspace that is not square: y is checked against ymax, x against xmax
+    assert config.pose_problem(1.0, 7.0, 'world', 'world', (0, 0, 10, 5))[0] == 'workspace'
+    assert config.pose_problem(7.0, 1.0, 'world', 'world', (0, 0, 10, 5)) is None
+    assert config.pose_problem(7.0, 1.0, 'world', 'world', (0, 0, 5, 10))[0] == 'workspace'
     assert config.pose_problem(1.0, 2.0, 'map', 'world', None) == ('frame', "frame 'map': expected 'world'")
     # every kind is one of POSE_FAULTS (the formation node throttles each on its own)
     assert {config.pose_problem(*a)[0] for a in [(math.nan, 0, 'w', 'w', None), (5, 5, 'w', 'w', (0, 0, 1, 1)),
