@@ -269,3 +269,23 @@ def test_escape_is_not_stretched_by_time_going_back():
     assert res.escaping
     res = f.filter(poses, wanted, now=1.0)          # a restarted simulator: ROS time back to 1 s
     assert res.escaping == []
+
+
+def test_an_approaching_pair_is_slowed_exactly_to_the_barrier_rate():
+    """Safe is not enough: the filter must give the closest safe command, so a robot driving at
+    another is slowed exactly to -2 d'(u_i - u_j) = gamma h, no further (a filter twice as
+    cautious keeps every barrier too, and every other test)."""
+    f = SafetyFilter(ARENA, bias=0.0)
+    l = f.look_ahead
+    # robot 0 drives at a robot that is not ours (standing still): the whole row is robot 0's
+    r = 0.9                                       # m between the look-ahead points
+    poses = np.array([[5.0, 5.0, 0.0], [5.0 + r + 2 * l, 5.0, math.pi]])
+    h = r * r - f.point_distance ** 2
+    out = f.filter(poses, np.array([[0.5, 0.0], [0.0, 0.0]]), active=[True, False])
+    np.testing.assert_allclose(out.cmd[0], [f.gamma * h / (2 * r), 0.0], atol=1e-5)
+    # both ours, head-on at full speed: each takes half the closing speed the barrier allows
+    r = 1.0
+    poses = np.array([[5.0, 5.0, 0.0], [5.0 + r + 2 * l, 5.0, math.pi]])
+    h = r * r - f.point_distance ** 2
+    out = f.filter(poses, np.array([[0.5, 0.0], [0.5, 0.0]]))
+    np.testing.assert_allclose(out.cmd, [[f.gamma * h / (4 * r), 0.0]] * 2, atol=1e-5)
