@@ -129,3 +129,18 @@ def test_the_halves_add_up_to_every_pair_row(poses, wanted):
     pairs, h = f.pair_barriers(pts)
     for (i, j), hij in zip(pairs, h):
         assert -2 * (pts[i] - pts[j]) @ (u[i] - u[j]) <= f.gamma * hij + 1e-6
+
+
+def test_a_robot_takes_exactly_its_share_of_a_pair():
+    """The closest command within the robot's share: half of the pair's gamma h beside a fresh
+    neighbour, the whole of it (over the inflated distance) beside a stale one."""
+    f = RobotFilter(ARENA, bias=0.0)
+    l, pose = f.look_ahead, (5.0, 5.0, 0.0)
+    r = 0.9                                       # m between the look-ahead points
+    fresh = f.filter(pose, (0.5, 0.0), [(5.0 + r + 2 * l, 5.0, math.pi, 0.0)]).cmd
+    h = r * r - f.point_distance ** 2
+    np.testing.assert_allclose(fresh, [0.5 * f.gamma * h / (2 * r), 0.0], atol=1e-5)
+    r, age = 1.5, f.pose_timeout + 0.2            # stale: it may have come max_linear * age closer
+    stale = f.filter(pose, (0.5, 0.0), [(5.0 + r + 2 * l, 5.0, math.pi, age)]).cmd
+    h = r * r - (f.point_distance + f.max_linear * age) ** 2
+    np.testing.assert_allclose(stale, [f.gamma * h / (2 * r), 0.0], atol=1e-5)
