@@ -20,7 +20,7 @@ PYSRC   := conftest.py $(shell find $(PKGDIRS) bench tools -name '*.py' -not -pa
 OUT     := $(WS)/out
 JOBS    ?= 2
 
-.PHONY: all deps build test test-fresh unit lint rostest demo bench docs bags pictures picture clean
+.PHONY: all deps build test test-fresh unit lint rostest mutate demo bench docs bags pictures picture clean
 all: build
 
 deps:
@@ -49,6 +49,11 @@ rostest: build
 	  catkin_test_results build/test_results
 
 test: lint unit rostest
+
+# Deliberate bugs, one at a time, each against the tests that should catch it (tools/mutate.py's
+# list; doc/testing.md has it with the last result): fails when one survives. A few minutes.
+mutate: build
+	$(ROSENV); $(PY) tools/mutate.py
 
 # `make test` on a bare Debian 12 root (mmdebstrap + chroot; needs root): a package this machine
 # has but tools/install-deps.sh does not install fails here. Tests the committed HEAD.

@@ -1,0 +1,464 @@
+#!/usr/bin/env python3
+"""A mutation check you can rerun (`make mutate`): deliberate bugs, one at a time, each against
+the tests that should catch it.
+
+Every entry of MUTANTS names a file (relative to the workspace), an exact piece of its source
+(``old``, which must occur exactly once) and what replaces it (``new``), and the tests that should
+fail with it: pytest node ids or files, or ``rostest:PKG FILE.test ARGS`` for the few bugs only a
+running ROS graph shows. For each mutant the file is rewritten, its tests run (pytest -x, a
+timeout per mutant), and the original is written back (in a ``finally``, on SIGINT and SIGTERM
+too). The result of each: KILLED (a test failed: the bug is caught), SURVIVED (every test passed:
+a gap in the tests, or an equivalent mutant), BROKEN (``old`` is not in the file exactly once:
+the list is out of date). Exit 1 when any survived or is broken.
+
+It runs against the working tree: devel/ only points at the packages' source directories for
+Python (catkin_python_setup), so a mutated .py is what the tests import, with no rebuild. No
+.pyc is written (PYTHONDONTWRITEBYTECODE), so none of a mutant can outlive it. It refuses to
+start when a target file has uncommitted changes (--allow-dirty to go on anyway), so that
+whatever happens `git checkout -- FILE` gives the original back.
+
+First, unless --no-baseline, every test named runs once on the unmutated tree: a test that
+fails there would "kill" every mutant and prove nothing.
+
+    tools/mutate.py                      # every mutant (from make mutate: built and sourced)
+    tools/mutate.py --list
+    tools/mutate.py --only ctl_no_linear_cap lossy_drops_nothing --json out/mutate.json
+"""
+import argparse
+import atexit
+import datetime
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = '/usr/bin/python3'
+PYTEST = [PY, '-m', 'pytest', '-x', '-q', '-p', 'no:cacheprovider']
+TIMEOUT = 300.0           # s per mutant's tests (a mutant that hangs them counts as killed)
+ROSTEST_TIMEOUT = 400.0   # s per mutant run by a rostest
+RESULTS = os.path.join(ROOT, 'build', 'mutate_results')   # the rostests' XML (not make test's)
+
+ALG = 'src/formation_stabilization/src/formation_stabilization/algorithm.py'
+DIST = 'src/formation_stabilization/src/formation_stabilization/distributed.py'
+MON = 'src/formation_stabilization/src/formation_stabilization/monitor.py'
+NODE = 'src/formation_stabilization/src/formation_stabilization/node.py'
+CONF = 'src/formation_stabilization/src/formation_stabilization/config.py'
+BAR = 'src/formation_safety/src/formation_safety/barriers.py'
+DEC = 'src/formation_safety/src/formation_safety/decentralized.py'
+CEN = 'src/formation_safety/src/formation_safety/central.py'
+CTL = 'src/first_turn_then_move/src/first_turn_then_move/control.py'
+FRESH = 'src/first_turn_then_move/src/first_turn_then_move/freshness.py'
+CONV = 'src/pose_conv/src/pose_conv/conversion.py'
+GEOM = 'src/formation_common/src/formation_common/geometry.py'
+PARAMS = 'src/formation_common/src/formation_common/params.py'
+LOSSY = 'src/formation_testbed/src/formation_testbed/lossy_link.py'
+KIN = 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/kinematics.py'
+REPLAY = 'rosbag_tests/test/replay_check.py'
+
+T_ALG = 'src/formation_stabilization/test/unit/test_algorithm.py'
+T_DIST = 'src/formation_stabilization/test/unit/test_distributed.py'
+T_CONF = 'src/formation_stabilization/test/unit/test_config.py'
+T_SAFE = 'src/formation_safety/test/unit/test_safety.py'
+T_DEC = 'src/formation_safety/test/unit/test_decentralized.py'
+T_CTL = 'src/first_turn_then_move/test/unit/test_control.py'
+T_FRESH = 'src/first_turn_then_move/test/unit/test_freshness.py'
+T_CONV = 'src/pose_conv/test/unit/test_conversion.py'
+T_GEOM = 'src/formation_common/test/unit/test_geometry.py'
+T_PARAMS = 'src/formation_common/test/unit/test_common_params.py'
+T_TESTBED = 'src/formation_testbed/test/unit/test_testbed.py'
+T_KIN = 'src/headless_turtlesim/headless_turtlesim/test/unit/test_kinematics.py'
+
+
+def mutant(name, file, old, new, tests, why):
+    return dict(name=name, file=file, old=old, new=new, tests=list(tests), why=why)
+
+
+MUTANTS = [
+    # --- the formation law (equations 1 and 2) ---------------------------------------------
+    mutant('alg_h_off_2pct', ALG,
+           'scale = np.divide(h, d, out=np.zeros_like(d), where=~anchored)',
+           'scale = np.divide(1.02 * h, d, out=np.zeros_like(d), where=~anchored)',
+           [T_ALG], 'equation (1) with h 2 % too large in the neighbours\' term'),
+    mutant('alg_rotation_clockwise', ALG,
+           'return np.array([[c, -s], [s, c]])',
+           'return np.array([[c, s], [-s, c]])',
+           [T_ALG], 'R turns clockwise: the formation is rotated the wrong way'),
+    mutant('alg_b_drops_degree', ALG,
+           'return out_degrees(a)[:, None] * z - a @ z',
+           'return z - a @ z',
+           [T_ALG], 'b = Z* - A Z*: D_out taken as I (right only for unit row sums)'),
+    mutant('alg_agent_weight_ignored', ALG,
+           's += w * np.asarray(relative[j], dtype=float)',
+           's += np.asarray(relative[j], dtype=float)',
+           [T_DIST], 'the distributed agent ignores its weights a_ij (sums relative positions)'),
+    mutant('alg_agent_b_sign', ALG,
+           'b += w * (z_i - np.asarray(z_neighbours[j], dtype=float))',
+           'b += w * (np.asarray(z_neighbours[j], dtype=float) - z_i)',
+           [T_DIST], 'the agent\'s row of b with the wrong sign (the shape mirrored)'),
+    mutant('alg_anchor_moves', ALG,
+           '        new[anchored] = p[anchored]\n',
+           '        pass\n',
+           [T_ALG], 'an agent with no neighbours is not held: (1 - h) p, it drifts to the origin'),
+    # --- stale poses ------------------------------------------------------------------------
+    mutant('agent_accepts_stale_pose', DIST,
+           'if a in self.stamps and now - self.stamps[a] > self.cfg.stale_timeout]',
+           'if a in self.stamps and self.stamps[a] - now > self.cfg.stale_timeout]',
+           [T_DIST], 'formation_agent: the age taken backwards, so no pose is ever stale'),
+    mutant('monitor_accepts_stale_pose', MON,
+           'if s is not None and now - s > self.stale_timeout]',
+           'if s is not None and s - now > self.stale_timeout]',
+           [T_DIST], 'the coordinator\'s monitor never finds an agent silent'),
+    mutant('node_accepts_stale_pose', NODE,
+           'if s is not None and (now - s).to_sec() > self.cfg.stale_timeout]',
+           'if s is not None and (s - now).to_sec() > self.cfg.stale_timeout]',
+           ['rostest:formation_stabilization faults.test'],
+           'the central formation node keeps publishing goals from a silent agent\'s last pose'),
+    mutant('ctl_accepts_stale_goal', FRESH,
+           '            if age > self.timeout:\n                states[kind] = (STALE, age)',
+           '            if age > 10 * self.timeout:\n                states[kind] = (STALE, age)',
+           [T_FRESH], 'first_turn_then_move drives on a pose or goal ten timeouts old'),
+    mutant('config_workspace_unchecked', CONF,
+           'if ws is not None and not (ws[0] <= x <= ws[2] and ws[1] <= y <= ws[3]):',
+           'if ws is not None and not (ws[0] <= x <= ws[2] and ws[1] <= y <= ws[2]):',
+           [T_CONF], 'a robot pose above the workspace checked against xmax instead of ymax'),
+    # --- the safety filters -----------------------------------------------------------------
+    mutant('bar_skips_adjacent_pairs', BAR,
+           'i, j = np.triu_indices(n, 1)',
+           'i, j = np.triu_indices(n, 2)',
+           [T_SAFE], 'the central filter has no barrier for the pairs (k, k + 1)'),
+    mutant('bar_skips_last_pair', BAR,
+           '        for (i, j), hij, share in zip(pairs, hp, shares):\n',
+           '        for (i, j), hij, share in list(zip(pairs, hp, shares))[:-1]:\n',
+           [T_SAFE], 'the constraint rows leave out the last pair'),
+    # (0.5 * share * gamma * hij in the pruning test was equivalent: it only keeps rows that the
+    # caps cannot make active. Forgetting that both robots move prunes rows that can be.)
+    mutant('bar_prune_one_robot_speed', BAR,
+           'reach = 2.0 * self.max_point_speed',
+           'reach = self.max_point_speed',
+           [T_SAFE], 'the pruning of far pairs forgets that both robots move: an active row dropped'),
+    mutant('bar_gamma_halved_in_row', BAR,
+           '            b = share * self.gamma * hij\n',
+           '            b = 0.5 * self.gamma * hij\n',
+           [T_SAFE, T_DEC], 'the half share applied to every pair, the central filter\'s too'),
+    mutant('bar_wall_normal_flipped', BAR,
+           'row[2 * col[k]:2 * col[k] + 2] = -nk',
+           'row[2 * col[k]:2 * col[k] + 2] = nk',
+           [T_SAFE], 'a wall\'s condition with the outward normal: it pushes into the wall'),
+    mutant('bar_no_separation_speed', BAR,
+           'b = max(b, -share * r * self.separation_speed)',
+           'b = b',
+           [T_SAFE], 'a pair already too close is asked for gamma h: more than the caps give, it freezes'),
+    mutant('dec_share_ignored', DEC,
+           'g, b = self.constraints(points, theta, [0], np.zeros((n, 2)), pairs, hp, widx, wn, hw, shares)',
+           'g, b = self.constraints(points, theta, [0], np.zeros((n, 2)), pairs, hp, widx, wn, hw)',
+           [T_DEC], 'each robot takes the whole of every pair (shares dropped)'),
+    mutant('dec_stale_share_half', DEC,
+           'shares = np.where(stale, 1.0, COOPERATING)',
+           'shares = np.where(stale, COOPERATING, COOPERATING)',
+           [T_DEC], 'a stale neighbour is trusted to take its half of the pair'),
+    mutant('dec_stale_inflation_removed', DEC,
+           "extra = np.where(stale, self.max_linear * others[:, 3], 0.0)",
+           "extra = np.zeros(len(others))",
+           [T_DEC], 'a stale neighbour counts at its last position, not inflated by its possible travel'),
+    mutant('dec_stale_own_pose_drives', DEC,
+           'if pose_age > self.pose_timeout:',
+           'if pose_age > 10 * self.pose_timeout:',
+           [T_DEC], 'a robot whose own pose is stale keeps driving'),
+    # (Dropping u_want[~active] = 0 was equivalent: the QP holds inactive robots at fixed_u = 0
+    # and u_nom[~active] = 0 anyway; only the count of QPs changed.)
+    mutant('cen_overrides_inactive', CEN,
+           '        cmd[~active] = wanted[~active]\n',
+           '',
+           [T_SAFE], 'the central filter overwrites the command of a robot it does not control'),
+    # --- the controller ---------------------------------------------------------------------
+    mutant('ctl_no_linear_cap', CTL,
+           'v = clamp(self.linear_gain * dist * max(0.0, math.cos(err)), self.max_linear)',
+           'v = self.linear_gain * dist * max(0.0, math.cos(err))',
+           [T_CTL], 'the controller ignores its linear speed cap'),
+    mutant('ctl_turns_wrong_way', CTL,
+           'return angle_diff(math.atan2(dy, dx), yaw)',
+           'return angle_diff(yaw, math.atan2(dy, dx))',
+           [T_CTL], 'the heading error with the wrong sign: it turns away from the goal'),
+    mutant('ctl_no_hysteresis', CTL,
+           'elif self.mode == DRIVE and abs(err) > self.reorient_angle:',
+           'elif self.mode == DRIVE and abs(err) > self.angle_tolerance:',
+           [T_CTL], 'DRIVE -> TURN at angle_tolerance: it chatters between the modes'),
+    # --- poses --------------------------------------------------------------------------------
+    mutant('conv_quaternion_sign', CONV,
+           'qz, qw = math.sin(half), math.cos(half)',
+           'qz, qw = -math.sin(half), math.cos(half)',
+           [T_CONV], 'pose_conv publishes the yaw negated'),
+    mutant('geom_yaw_sign', GEOM,
+           'return math.atan2(2.0 * (qw * qz + qx * qy), qw * qw + qx * qx - qy * qy - qz * qz)',
+           'return math.atan2(-2.0 * (qw * qz + qx * qy), qw * qw + qx * qx - qy * qy - qz * qz)',
+           [T_GEOM, T_FRESH], 'quaternion -> yaw with the wrong sign'),
+    mutant('geom_yaw_unnormalised', GEOM,
+           'qw * qw + qx * qx - qy * qy - qz * qz)',
+           '1.0 - 2.0 * (qy * qy + qz * qz))',
+           [T_GEOM, T_FRESH], 'the textbook yaw, wrong for a quaternion that is not unit'),
+    # --- parameters -------------------------------------------------------------------------
+    mutant('params_accepts_infinity', PARAMS,
+           '    if not math.isfinite(v):\n',
+           '    if math.isnan(v):\n',
+           [T_PARAMS], 'a parameter check that lets +-inf through'),
+    mutant('params_bool_is_number', PARAMS,
+           'return isinstance(value, numbers.Real) and not isinstance(value, bool)',
+           'return isinstance(value, numbers.Real)',
+           [T_PARAMS], 'true accepted as the number 1'),
+    # --- the testbed and the simulator --------------------------------------------------------
+    mutant('lossy_drops_nothing', LOSSY,
+           'self.drop, self.max_delay = drop, max_delay',
+           'self.drop, self.max_delay = 0.0, max_delay',
+           [T_TESTBED], 'the lossy link drops nothing'),
+    mutant('lossy_reorders', LOSSY,
+           'release = max(now + self.rng.uniform(0.0, self.max_delay), self.last_release)',
+           'release = now + self.rng.uniform(0.0, self.max_delay)',
+           [T_TESTBED], 'the lossy link delivers out of order (TCPROS keeps the order)'),
+    mutant('kin_wrap_0_2pi', KIN,
+           'return theta - 2 * PI * np.floor((theta + PI) / (2 * PI))',
+           'return theta - 2 * PI * np.floor(theta / (2 * PI))',
+           [T_KIN], 'angles wrapped into [0, 2 PI) instead of turtlesim\'s [-PI, PI)'),
+    mutant('kin_no_y_clamp', KIN,
+           '            np.clip(self.yq, 0.0, WORLD, out=self.yq)\n',
+           '',
+           [T_KIN], 'a turtle leaves the world through the top or bottom wall'),
+    mutant('kin_timeout_never', KIN,
+           'stale = (now - self.last_cmd) > timeout',
+           'stale = (now - self.last_cmd) > 10 * timeout',
+           [T_KIN], 'a command keeps acting ten times longer than turtlesim\'s 1 s'),
+    # --- the bag replay -------------------------------------------------------------------------
+    mutant('replay_skips_service_call', REPLAY,
+           'for j in range(cur + 1, k + 1):',
+           'for j in range(cur + 2, k + 1):',
+           ['rostest:rosbag_tests replay.test series:=1'],
+           'the golden replay skips the bag\'s set_formation call'),
+]
+
+
+# --- running them ---------------------------------------------------------------------------
+
+class Restore:
+    """Writes a file's original text back: on exit of a ``with``, at interpreter exit, and from
+    the SIGINT / SIGTERM handler (which raise, so the ``finally`` blocks run)."""
+
+    def __init__(self, path, text):
+        self.path, self.text, self.done = path, text, False
+        atexit.register(self.restore)
+
+    def restore(self):
+        if not self.done:
+            with open(self.path, 'w') as f:
+                f.write(self.text)
+            self.done = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.restore()
+        atexit.unregister(self.restore)
+        return False
+
+
+def apply(path, old, new):
+    """Mutates the file at ``path``: returns a Restore of its original text (a context
+    manager); ValueError (and the file untouched) when ``old`` is not there exactly once."""
+    with open(path) as f:
+        text = f.read()
+    count = text.count(old)
+    if count != 1:
+        raise ValueError('the text to replace occurs %d times in %s' % (count, path))
+    restore = Restore(path, text)
+    with open(path, 'w') as f:
+        f.write(text.replace(old, new))
+    return restore
+
+
+def occurrences(m, root=ROOT):
+    with open(os.path.join(root, m['file'])) as f:
+        return f.read().count(m['old'])
+
+
+def commands(tests):
+    """The commands that run ``tests``: one pytest for the pytest ids, one rostest each."""
+    ids = [t for t in tests if not t.startswith('rostest:')]
+    out = [PYTEST + ids] if ids else []
+    for t in tests:
+        if t.startswith('rostest:'):
+            # not --text: rostest's exit status then says whether the test node's tests failed
+            out.append(['rostest', '--results-base-dir', RESULTS] + t[len('rostest:'):].split())
+    return out
+
+
+def run(cmd, timeout, log):
+    """Runs cmd in its own process group from the workspace; returns 'pass', 'fail' or
+    'timeout'. The whole group is killed on a timeout or an interrupt."""
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE='1')
+    with open(log, 'ab') as out:
+        out.write(('\n$ %s\n' % ' '.join(cmd)).encode())
+        out.flush()
+        proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=out, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+        try:
+            rc = proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            _kill(proc)
+            return 'timeout'
+        except BaseException:
+            _kill(proc)
+            raise
+    return 'pass' if rc == 0 else 'fail'
+
+
+def _kill(proc):
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
+def run_tests(tests, log):
+    """'pass' when every command passes, else the first 'fail' or 'timeout' (and the rest are
+    not run)."""
+    for cmd in commands(tests):
+        timeout = ROSTEST_TIMEOUT if cmd[0] == 'rostest' else TIMEOUT
+        outcome = run(cmd, timeout, log)
+        if outcome != 'pass':
+            return outcome
+    return 'pass'
+
+
+def run_mutant(m, log):
+    """(status, seconds) of one mutant: KILLED, SURVIVED or BROKEN. The file is restored
+    before this returns, whatever happened."""
+    start = time.monotonic()
+    try:
+        restore = apply(os.path.join(ROOT, m['file']), m['old'], m['new'])
+    except ValueError:
+        return 'BROKEN', 0.0
+    with restore:
+        outcome = run_tests(m['tests'], log)
+    status = 'SURVIVED' if outcome == 'pass' else 'KILLED' if outcome == 'fail' else 'KILLED (timeout)'
+    return status, time.monotonic() - start
+
+
+def dirty(files):
+    """The files of ``files`` with uncommitted changes (git status)."""
+    out = subprocess.run(['git', 'status', '--porcelain', '--'] + sorted(set(files)), cwd=ROOT,
+                         capture_output=True, text=True, check=True).stdout
+    return [line[3:] for line in out.splitlines() if line.strip()]
+
+
+def table(rows):
+    """The result table in Markdown (doc/testing.md takes it as it is)."""
+    lines = ['| mutant | file | caught by | result | s |', '|---|---|---|---|---|']
+    for m, status, secs in rows:
+        tests = ', '.join('`%s`' % t.split('/')[-1] if not t.startswith('rostest:') else '`%s`' % t
+                          for t in m['tests'])
+        lines.append('| `%s` | %s | %s | %s | %.0f |' % (m['name'], m['file'].split('/')[-1], tests, status, secs))
+    return '\n'.join(lines)
+
+
+def _interrupted(signum, frame):
+    raise KeyboardInterrupt('signal %d' % signum)
+
+
+def install_handlers():
+    """SIGTERM (and SIGINT) raise KeyboardInterrupt: the ``finally`` of the running mutant
+    writes its file back and the tests' process group is killed."""
+    signal.signal(signal.SIGTERM, _interrupted)
+    signal.signal(signal.SIGINT, _interrupted)
+
+
+def baseline(mutants, log):
+    """Every test of ``mutants`` once, on the unmutated tree: 'pass', 'fail' or 'timeout'."""
+    tests = []
+    for m in mutants:
+        tests.extend(t for t in m['tests'] if t not in tests)
+    print('baseline: %d test files / rostests on the unmutated tree ...' % len(tests), flush=True)
+    return run_tests(tests, log)
+
+
+def run_mutants(mutants, log):
+    """[(mutant, status, seconds)], each mutant in turn, a line printed for each."""
+    rows = []
+    for k, m in enumerate(mutants, 1):
+        print('[%2d/%d] %-28s ' % (k, len(mutants), m['name']), end='', flush=True)
+        status, secs = run_mutant(m, log)
+        rows.append((m, status, secs))
+        print('%s (%.0f s)' % (status, secs), flush=True)
+    return rows
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('--list', action='store_true', help='print the mutants and exit')
+    ap.add_argument('--only', nargs='+', metavar='NAME', help='run only these mutants')
+    ap.add_argument('--json', metavar='OUT', help='write the results as JSON')
+    ap.add_argument('--log', default=os.path.join(ROOT, 'build', 'mutate.log'),
+                    help='where the tests\' output goes (default build/mutate.log)')
+    ap.add_argument('--no-baseline', action='store_true', help='skip the run of the tests on the unmutated tree')
+    ap.add_argument('--no-rostest', action='store_true', help='skip the mutants caught by a rostest')
+    ap.add_argument('--allow-dirty', action='store_true', help='run although a target file has uncommitted changes')
+    args = ap.parse_args(argv)
+
+    mutants = MUTANTS
+    if args.only:
+        unknown = sorted(set(args.only) - {m['name'] for m in MUTANTS})
+        if unknown:
+            ap.error('no such mutant: %s' % ', '.join(unknown))
+        mutants = [m for m in MUTANTS if m['name'] in args.only]
+    if args.no_rostest:
+        mutants = [m for m in mutants if not any(t.startswith('rostest:') for t in m['tests'])]
+    if args.list:
+        for m in mutants:
+            print('%-28s %s: %s\n%28s tests: %s' % (m['name'], m['file'], m['why'], '', ' '.join(m['tests'])))
+        return 0
+
+    changed = dirty([m['file'] for m in mutants])
+    if changed:
+        print('mutate: uncommitted changes in %s: commit or stash them first (a crash must be '
+              'undone by git checkout), or --allow-dirty' % ', '.join(changed), file=sys.stderr)
+        if not args.allow_dirty:
+            return 2
+    os.makedirs(os.path.dirname(os.path.abspath(args.log)), exist_ok=True)
+    open(args.log, 'w').close()
+    install_handlers()
+    began = time.monotonic()
+    if not args.no_baseline:
+        outcome = baseline(mutants, args.log)
+        if outcome != 'pass':
+            print('mutate: the tests do not pass on the unmutated tree (%s; see %s)' % (outcome, args.log),
+                  file=sys.stderr)
+            return 2
+    try:
+        rows = run_mutants(mutants, args.log)
+    except KeyboardInterrupt:
+        print('\nmutate: interrupted; the mutated file was written back', file=sys.stderr)
+        return 130
+    total = time.monotonic() - began
+    survived = [m['name'] for m, s, _ in rows if s == 'SURVIVED']
+    broken = [m['name'] for m, s, _ in rows if s == 'BROKEN']
+    print()
+    print(table(rows))
+    print('\n%d mutants: %d killed, %d survived, %d broken; %.0f s (%s)'
+          % (len(rows), len(rows) - len(survived) - len(broken), len(survived), len(broken), total,
+             datetime.date.today().isoformat()))
+    if survived:
+        print('survived: %s' % ', '.join(survived))
+    if broken:
+        print('broken (the list is out of date): %s' % ', '.join(broken))
+    if args.json:
+        with open(args.json, 'w') as f:
+            json.dump(dict(date=datetime.datetime.now().isoformat(timespec='seconds'), seconds=round(total, 1),
+                           results=[dict(name=m['name'], file=m['file'], tests=m['tests'], status=s,
+                                         seconds=round(secs, 1)) for m, s, secs in rows]), f, indent=1)
+    return 1 if survived or broken else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
