@@ -29,6 +29,7 @@ import atexit
 import datetime
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -339,11 +340,29 @@ def run_mutant(m, log):
     try:
         restore = apply(os.path.join(ROOT, m['file']), m['old'], m['new'])
     except ValueError:
-        return 'BROKEN', 0.0
+        return 'BROKEN', 0.0, []
+    offset = os.path.getsize(log) if os.path.exists(log) else 0
     with restore:
         outcome = run_tests(m['tests'], log)
     status = 'SURVIVED' if outcome == 'pass' else 'KILLED' if outcome == 'fail' else 'KILLED (timeout)'
-    return status, time.monotonic() - start
+    return status, time.monotonic() - start, failed_tests(log, offset)
+
+
+FAILED = re.compile(r'^(?:FAILED|ERROR) (\S+)|^\[([\w.-]+/\w+)\]\[(?:FAILURE|ERROR)\]', re.M)
+
+
+def failed_tests(log, offset):
+    """The tests the log says failed after ``offset``: pytest's node ids (FAILED path::test) and
+    rostest's [pkg.rosunit-name/test][FAILURE]."""
+    with open(log, errors='replace') as f:
+        f.seek(offset)
+        text = f.read()
+    out = []
+    for a, b in FAILED.findall(text):
+        name = a or b
+        if name not in out:
+            out.append(name)
+    return out
 
 
 def dirty(files):
@@ -353,13 +372,23 @@ def dirty(files):
     return [line[3:] for line in out.splitlines() if line.strip()]
 
 
+def _short(test):
+    """A test as the table shows it: the file's name and the test (rostest's as it names it)."""
+    if '.rosunit-' in test:                     # rostest's pkg.rosunit-NAME/test
+        return test.split('.rosunit-', 1)[1]
+    return test.split('/')[-1]
+
+
 def table(rows):
-    """The result table in Markdown (doc/testing.md takes it as it is)."""
-    lines = ['| mutant | file | caught by | result | s |', '|---|---|---|---|---|']
-    for m, status, secs in rows:
-        tests = ', '.join('`%s`' % t.split('/')[-1] if not t.startswith('rostest:') else '`%s`' % t
-                          for t in m['tests'])
-        lines.append('| `%s` | %s | %s | %s | %.0f |' % (m['name'], m['file'].split('/')[-1], tests, status, secs))
+    """The result table in Markdown (doc/testing.md takes it as it is): each mutant, its file,
+    what it runs, the result and the first test that failed."""
+    lines = ['| mutant | file | runs | result | first failing test | s |', '|---|---|---|---|---|---|']
+    for m, status, secs, killers in rows:
+        runs = ', '.join('`%s`' % (t[len('rostest:'):] if t.startswith('rostest:') else t.split('/')[-1])
+                         for t in m['tests'])
+        first = '`%s`' % _short(killers[0]) if killers else ''
+        lines.append('| `%s` | %s | %s | %s | %s | %.0f |' % (m['name'], m['file'].split('/')[-1], runs, status,
+                                                           first, secs))
     return '\n'.join(lines)
 
 
@@ -384,13 +413,13 @@ def baseline(mutants, log):
 
 
 def run_mutants(mutants, log):
-    """[(mutant, status, seconds)], each mutant in turn, a line printed for each."""
+    """[(mutant, status, seconds, failed tests)], each mutant in turn, a line printed for each."""
     rows = []
     for k, m in enumerate(mutants, 1):
         print('[%2d/%d] %-28s ' % (k, len(mutants), m['name']), end='', flush=True)
-        status, secs = run_mutant(m, log)
-        rows.append((m, status, secs))
-        print('%s (%.0f s)' % (status, secs), flush=True)
+        status, secs, killers = run_mutant(m, log)
+        rows.append((m, status, secs, killers))
+        print('%s (%.0f s)%s' % (status, secs, ': ' + ', '.join(killers) if killers else ''), flush=True)
     return rows
 
 
@@ -441,8 +470,8 @@ def main(argv=None):
         print('\nmutate: interrupted; the mutated file was written back', file=sys.stderr)
         return 130
     total = time.monotonic() - began
-    survived = [m['name'] for m, s, _ in rows if s == 'SURVIVED']
-    broken = [m['name'] for m, s, _ in rows if s == 'BROKEN']
+    survived = [m['name'] for m, s, _, _ in rows if s == 'SURVIVED']
+    broken = [m['name'] for m, s, _, _ in rows if s == 'BROKEN']
     print()
     print(table(rows))
     print('\n%d mutants: %d killed, %d survived, %d broken; %.0f s (%s)'
@@ -456,7 +485,8 @@ def main(argv=None):
         with open(args.json, 'w') as f:
             json.dump(dict(date=datetime.datetime.now().isoformat(timespec='seconds'), seconds=round(total, 1),
                            results=[dict(name=m['name'], file=m['file'], tests=m['tests'], status=s,
-                                         seconds=round(secs, 1)) for m, s, secs in rows]), f, indent=1)
+                                         seconds=round(secs, 1), failed=k) for m, s, secs, k in rows]),
+                      f, indent=1)
     return 1 if survived or broken else 0
 
 
