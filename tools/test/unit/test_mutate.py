@@ -12,6 +12,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 sys.path.insert(0, os.path.join(ROOT, 'tools'))
 import mutate  # noqa: E402
+from formation_common.processes import started  # noqa: E402
 
 
 @pytest.mark.parametrize('m', mutate.MUTANTS, ids=[m['name'] for m in mutate.MUTANTS])
@@ -88,8 +89,9 @@ def test_sigterm_writes_the_file_back_and_stops_the_tests(tmp_path, monkeypatch)
     script = ('import sys; sys.path.insert(0, %r); import mutate; mutate.ROOT = %r; mutate.install_handlers(); '
               "mutate.run_mutants([mutate.mutant('m', 'mod.py', '2 * x', '3 * x', ['test_mod.py'], '')], %r)"
               % (os.path.join(ROOT, 'tools'), str(tmp_path), log))
-    proc = subprocess.Popen([sys.executable, '-c', script], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    try:
+    # checked inside the block: started's own clean-up on the way out must not do mutate's job
+    with started([sys.executable, '-c', script], interrupt=False, stdout=subprocess.DEVNULL,
+                 stderr=subprocess.DEVNULL) as proc:
         deadline = time.monotonic() + 30
         while (tmp_path / 'mod.py').read_text() == original:
             assert time.monotonic() < deadline and proc.poll() is None, 'the file was never mutated'
@@ -99,9 +101,6 @@ def test_sigterm_writes_the_file_back_and_stops_the_tests(tmp_path, monkeypatch)
             time.sleep(0.05)
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=20) != 0
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert (tmp_path / 'mod.py').read_text() == original
-    with pytest.raises(ProcessLookupError):          # the tests' process was killed and reaped
-        os.kill(int(pid_file.read_text()), 0)
+        assert (tmp_path / 'mod.py').read_text() == original
+        with pytest.raises(ProcessLookupError):          # the tests' process was killed and reaped
+            os.kill(int(pid_file.read_text()), 0)
