@@ -178,6 +178,47 @@ def qp_cost(seed=0):
     return out
 
 
+def robot_qp_cost(seed=0):
+    """Median and worst us per QP of the per-robot filter's exact solver (qp.nearest_2d) and of
+    cvxopt (qp.nearest, the solver it had), side by side on the QPs of one swap8 run of RobotTeam,
+    and the largest distance between their answers."""
+    problems = []
+    keep = qp.nearest_2d
+
+    def recording(u0, g, b, tol=1e-9):
+        problems.append((np.array(u0, float), np.array(g, float), np.array(b, float)))
+        return keep(u0, g, b, tol)
+    qp.nearest_2d = recording
+    try:
+        start, a, steps = scenario('swap8', seed)
+        closed_loop.run(start, a, steps, safety=RobotTeam(ARENA, len(start)))
+    finally:
+        qp.nearest_2d = keep
+    out, answers = {}, {}
+    for name, solve in (('exact (nearest_2d)', lambda u, g, b: keep(u, g, b)),
+                        ('cvxopt (nearest)', lambda u, g, b: qp.nearest(u, g, b))):
+        ts, answers[name] = [], []
+        for u, g, b in problems:
+            t = time.perf_counter()
+            answers[name].append(solve(u, g, b))
+            ts.append(1e6 * (time.perf_counter() - t))
+        out[name] = (np.median(ts), max(ts), len(problems), int(np.median([len(p[2]) for p in problems])))
+    x, y = answers.values()
+    differ = max((np.linalg.norm(p - q) for p, q in zip(x, y) if p is not None and q is not None), default=0.0)
+    return out, differ, sum((p is None) != (q is None) for p, q in zip(x, y))
+
+
+def robot_qp_lines():
+    cost, differ, disagree = robot_qp_cost()
+    n, rows = next(iter(cost.values()))[2:]
+    lines = ['Per-robot QP cost on the %d QPs of one swap8 run with a filter per robot (2 variables, median %d '
+             'constraints), us per QP, median / worst, side by side in one run:' % (n, rows), '']
+    lines += ['- %s: %.0f / %.0f' % (name, c[0], c[1]) for name, c in cost.items()]
+    lines += ['', 'Largest distance between the two answers: %.2g (m/s); problems where one found no solution '
+              'and the other one did: %d' % (differ, disagree)]
+    return '\n'.join(lines)
+
+
 def picture(path, seed, distance):
     import matplotlib
     matplotlib.use('Agg')
@@ -223,7 +264,11 @@ def main():
     ap.add_argument('--runs-large', type=int, default=20, help='starts of circle20 and cross50')
     ap.add_argument('--scenarios', default=','.join(SCENARIOS))
     ap.add_argument('--filters', default=','.join(FILTERS))
+    ap.add_argument('--qp-only', action='store_true', help="print the per-robot QP's cost, exact against cvxopt, and exit")
     args = ap.parse_args()
+    if args.qp_only:
+        print(robot_qp_lines())
+        return
     names = [n for n in args.scenarios.split(',') if n]
     filters = tuple(f for f in args.filters.split(',') if f)
     distance = safety.DEFAULTS['safety_distance']
@@ -263,6 +308,7 @@ def main():
     md += ['QP cost on the %d QPs of one swap8 run (16 variables, median %d constraints), ms per QP, median / worst:'
            % (cost['cvxopt'][2], cost['cvxopt'][3]), '']
     md += ['- %s: %.2f / %.2f' % (name, c[0], c[1]) for name, c in sorted(cost.items())]
+    md += ['', robot_qp_lines()]
     bad = ['%s seed %d (%s)' % (r[0], r[1], kind) for r in results for kind in filters if kind in r[2]
            and (r[2][kind]['closest'] < distance or r[2][kind]['blocked'] or not r[2][kind]['reached'])]
     md += ['', 'Runs that missed an aim with a filter: %s' % (', '.join(bad) or 'none')]

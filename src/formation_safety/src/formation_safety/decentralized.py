@@ -126,7 +126,7 @@ class RobotFilter(Barriers):
         else:
             solved = True
             self.qps += 1
-            x = qp.nearest(u_nom[0], g, b)
+            x = qp.nearest_2d(u_nom[0], g, b)   # exact: its two variables
             if x is None:
                 u, stopped = np.zeros(2), True
             else:

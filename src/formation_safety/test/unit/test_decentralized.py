@@ -159,3 +159,40 @@ def test_a_robot_takes_exactly_its_share_of_a_pair():
     stale = f.filter(pose, (0.5, 0.0), [(5.0 + r + 2 * l, 5.0, math.pi, age)]).cmd
     h = r * r - (f.point_distance + f.max_linear * age) ** 2
     np.testing.assert_allclose(stale, [f.gamma * h / (2 * r), 0.0], atol=1e-5)
+
+
+def test_the_exact_two_variable_qp_agrees_with_cvxopt():
+    # random half-planes around the origin (u = 0 feasible, as in the filter) and beyond it
+    from formation_safety import qp
+    rng = np.random.default_rng(5)
+    agree = infeasible = 0
+    for k in range(400):
+        m = int(rng.integers(1, 14))
+        g = rng.normal(size=(m, 2))
+        b = rng.normal(loc=0.3 if k % 4 else -0.2, scale=0.5, size=m)
+        u0 = rng.normal(scale=2.0, size=2)
+        exact = qp.nearest_2d(u0, g, b)
+        ref = qp.solve_cvxopt(2.0 * np.eye(2), -2.0 * u0, g, b)
+        if ref is None:
+            # cvxopt fails on infeasible sets; the exact one must find nothing either
+            if exact is None:
+                infeasible += 1
+            else:
+                assert (g @ exact <= b + 1e-7).all()
+            continue
+        assert exact is not None, (g, b, u0)
+        assert (g @ exact <= b + 1e-7).all()
+        assert np.linalg.norm(exact - u0) <= np.linalg.norm(ref - u0) + 1e-6
+        np.testing.assert_allclose(exact, ref, atol=1e-4)   # cvxopt stops within its own tolerance
+        agree += 1
+    assert agree > 200 and infeasible > 10
+
+
+def test_the_exact_qp_edge_cases():
+    from formation_safety import qp
+    assert qp.nearest_2d([1.0, 2.0], np.zeros((0, 2)), []).tolist() == [1.0, 2.0]
+    np.testing.assert_allclose(qp.nearest_2d([2.0, 0.0], [[1.0, 0.0]], [1.0]), [1.0, 0.0])
+    # a corner: x <= 1 and y <= 1 from (3, 3)
+    np.testing.assert_allclose(qp.nearest_2d([3.0, 3.0], [[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0]), [1.0, 1.0])
+    assert qp.nearest_2d([0.0, 0.0], [[1.0, 0.0], [-1.0, 0.0]], [-1.0, -1.0]) is None   # x <= -1 and x >= 1
+    assert qp.nearest_2d([0.0, 0.0], [[0.0, 0.0]], [-1.0]) is None
