@@ -17,6 +17,15 @@ Private parameters:
       for this long (a paused or dead driver) until its next command.
   ~team_poses_rate (float Hz of the simulator's time, 0 = off): publish every turtle's pose in
       one team_poses message at this rate (formation.launch: 20, for the per-robot safety filters).
+  ~base (str, ideal): the base and localization models (headless_turtlesim.bases.PROFILES):
+      ideal (turtlesim exactly), turtlebot2 or turtlebot3; each figure can be set on its own:
+  ~base_latency (s): command latency, in whole 16 ms steps (the nearest);
+  ~base_max_linear (m/s), ~base_max_angular (rad/s): the base's caps (inf: none);
+  ~base_linear_accel (m/s^2), ~base_angular_accel (rad/s^2): acceleration limits (inf: none);
+  ~base_cmd_timeout (s): the base stops this long after its last command (ideal: turtlesim's 1);
+  ~pose_rate (Hz of simulated time; inf or above 62.5: every step), ~pose_latency (s, whole
+      steps), ~pose_noise_xy (m), ~pose_noise_theta (rad): the pose topic's stream, Gaussian noise;
+  ~noise_seed (int, 0): with the turtle's name, seeds its pose noise.
   ~rospy_internals (bool, true): use the rospy 1.15 internals of
       headless_turtlesim.rospy_internals for speed; false (or another rospy) uses public API.
 
@@ -42,7 +51,7 @@ import threading
 import rospkg
 import rospy
 
-from headless_turtlesim import png
+from headless_turtlesim import bases, png
 from headless_turtlesim.handoff import Handoff
 from headless_turtlesim.kinematics import DT, WORLD, valid
 from headless_turtlesim.names import name_error
@@ -95,6 +104,23 @@ def read_initial():
     return out
 
 
+def read_base():
+    """(profile name, its figures with the ~base_* and ~pose_* overrides, noise seed)."""
+    name = rospy.get_param('~base', 'ideal')
+    overrides = {}
+    for key, param in bases.PARAMS.items():
+        if rospy.has_param('~' + param):
+            overrides[key] = rospy.get_param('~' + param)
+    try:
+        fig = bases.resolve(name, overrides)
+    except bases.BaseConfigError as e:
+        raise ConfigError(str(e))
+    seed = rospy.get_param('~noise_seed', 0)
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ConfigError('~noise_seed must be an integer, got %r' % (seed,))
+    return name, fig, seed
+
+
 def main():
     """Run the headless turtlesim node (name `turtlesim`); its parameters are in the module docstring."""
     rospy.init_node('turtlesim')
@@ -116,6 +142,7 @@ def main():
         team_rate = rospy.get_param('~team_poses_rate', 0.0)
         if isinstance(team_rate, bool) or not valid(team_rate) or float(team_rate) < 0:
             raise ConfigError('~team_poses_rate must be a finite number of Hz >= 0 (0: off), got %r' % (team_rate,))
+        base_name, base_fig, noise_seed = read_base()
         use_internals = rospy.get_param('~rospy_internals', True)
         if not isinstance(use_internals, bool):
             raise ConfigError('~rospy_internals must be true or false, got %r' % (use_internals,))
@@ -135,7 +162,8 @@ def main():
     pacer = Pacer(float(pace), DT, float(pace_timeout)) if sim_time and float(pace) > 0 else None
     stop = threading.Event()         # the step loop's stop flag, set from rospy's shutdown hook
     team = TeamPosesPublisher(float(team_rate)) if float(team_rate) > 0 else None
-    world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team)
+    world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team,
+                  base_fig, noise_seed)
     loop = StepLoop(world, float(factor), stop)
     rospy.loginfo('Starting turtlesim with node name %s (%s)' % (rospy.get_name(), internals.describe()))
     if sim_time:
@@ -148,6 +176,8 @@ def main():
             if rospy.has_param(name):
                 rospy.logwarn('%s is ignored: /use_sim_time is not true, so turtlesim runs on wall '
                               'time at 1x' % name)
+    if world.models:
+        rospy.loginfo(bases.describe(base_name, base_fig))
     Services(world, path).advertise()
 
     def on_shutdown():

@@ -25,6 +25,8 @@ class Turtle:
         self.last_dot = None         # pixel where the pen last stamped, to skip redrawing it
         self.last_warn = -math.inf
         self.alive = True
+        self.base = None             # bases.BaseModel, or None: turtlesim's own (ideal)
+        self.stream = None           # bases.PoseStream, or None: the true pose every step
         self.pose_msg = Pose()
         self.color_msg = Color()
         # On wall time, turtlesim's queue of 1. Under sim time, lockstep (see StepLoop.__init__):

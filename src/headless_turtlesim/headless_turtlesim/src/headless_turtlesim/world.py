@@ -3,6 +3,7 @@ import time
 
 import rospy
 
+from headless_turtlesim import bases
 from headless_turtlesim.kinematics import CENTER, WALL_WARNING, Swarm
 from headless_turtlesim.names import name_error
 from headless_turtlesim.raster import DEFAULT_BACKGROUND, Canvas
@@ -18,8 +19,13 @@ class World:
     """
 
     def __init__(self, sim_time, real_time_factor, initial, handoff, pacer=None, internals=None,
-                 team=None):
+                 team=None, base=None, noise_seed=0):
         self.sim_time = sim_time
+        # bases.resolve()'s figures, or None (ideal): which models each new turtle gets
+        self.base_fig = base if base is not None and not bases.base_is_ideal(base) else None
+        self.pose_fig = base if base is not None and not bases.pose_is_ideal(base) else None
+        self.noise_seed = noise_seed
+        self.models = self.base_fig is not None or self.pose_fig is not None
         self.team = team             # a team_poses.TeamPosesPublisher, or None
         self.internals = internals or Internals()
         self.pacer = pacer
@@ -57,7 +63,12 @@ class World:
         if why:
             rospy.logerr('Exception thrown while processing service call: %s' % why)
             raise rospy.ServiceException(why)
-        self.turtles.append(Turtle(self, name))
+        t = Turtle(self, name)
+        if self.base_fig is not None:
+            t.base = bases.BaseModel(self.base_fig)
+        if self.pose_fig is not None:
+            t.stream = bases.PoseStream(self.pose_fig, self.noise_seed, name)
+        self.turtles.append(t)
         self.swarm.add(x, y, theta, self.now())
         rospy.loginfo('Spawning turtle [%s] at x=[%f], y=[%f], theta=[%f]' % (name, x, y, theta))
         return name
@@ -111,6 +122,19 @@ class World:
         sw = self.swarm
         return self.canvas.with_turtles(zip(sw.x.tolist(), sw.yq.tolist(), sw.theta.tolist()))
 
+    def _localized(self, poses):
+        """What each turtle's pose stream gives at this step (None: no pose this step), and
+        the latest pose each has given (its true pose before the first) for team_poses."""
+        out, latest = [], []
+        for t, p in zip(self.turtles, poses):
+            if t.stream is None:
+                out.append(p)
+                latest.append(p)
+            else:
+                out.append(t.stream.step(self.step_count, p))
+                latest.append(t.stream.last if t.stream.last is not None else p)
+        return out, latest
+
     # -- the tick ------------------------------------------------------------------------------
     def tick(self, now):
         """One turtlesim update: inputs, teleports, timeout, integration, clamping, publishing, pens."""
@@ -120,7 +144,10 @@ class World:
             cmd = t.cmd
             if cmd is not t.applied:
                 t.applied = cmd
-                sw.command(i, *cmd)
+                if t.base is None:
+                    sw.command(i, *cmd)
+                elif cmd is not None:
+                    t.base.command(cmd[0], cmd[1], cmd[2], self.step_count)
                 if self.pacer is not None and cmd is not None:
                     # counted from the step before the one that first applies it (the callback's
                     # stamp may be one step later when it raced the step thread)
@@ -135,6 +162,10 @@ class World:
                     if t.pen_on:
                         t.last_dot = canvas.line(x0, y0, sw.x[i], sw.yq[i], t.width, t.pen)
                 t.teleports = []
+            if t.base is not None:
+                # the base's own latency, limits and timeout; turtlesim's timeout stays away
+                sw.vx[i], sw.vy[i], sw.w[i] = t.base.step(self.step_count, now)
+                sw.last_cmd[i] = now
         x_old, y_old = sw.x.copy(), sw.yq.copy()
         hits = sw.step(now)
         if hits:
@@ -146,12 +177,14 @@ class World:
                     rospy.logwarn(WALL_WARNING % (x, yq))
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
         subscribed = self.internals.subscribed   # publish() costs ~20 us even to nobody
-        poses = sw.poses()
+        poses = team_poses = sw.poses()
+        if self.models:
+            poses, team_poses = self._localized(poses)
         if self.team is not None:
             self.team.step(now, rospy.Time.from_sec(now) if self.sim_time else rospy.Time.now(),
-                           [t.name for t in turtles], poses)
+                           [t.name for t in turtles], team_poses)
         for i, (t, p) in enumerate(zip(turtles, poses)):
-            if subscribed(t.pose_pub):
+            if p is not None and subscribed(t.pose_pub):
                 m = t.pose_msg
                 m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
                 t.pose_pub.publish(m)
