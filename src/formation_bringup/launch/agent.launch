@@ -30,6 +30,7 @@
   <arg name="coordinator" default="/formation_stabilization"/>   <!-- whose active_formation it follows -->
   <arg name="one_process" default="false"/>
   <arg name="workspace"/>   <!-- the arena [xmin, ymin, xmax, ymax], m (launch_agents: the config's) -->
+  <arg name="base" default="ideal"/>   <!-- ideal | turtlebot2 | turtlebot3: the controller's and the filter's caps (config/base/) -->
   <arg name="separate" value="$(eval not one_process)"/>
   <group ns="$(arg agent)">
     <node if="$(arg separate)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
@@ -55,6 +56,7 @@
     <group if="$(arg robot_safety)" ns="safety_filter">
       <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
       <param name="safety_distance" value="$(arg safety_distance)"/>
+      <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
     </group>
     <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
           respawn="$(arg respawn)">
@@ -65,5 +67,7 @@
     </node>
     <!-- the arena: a goal beyond it is not followed -->
     <rosparam ns="first_turn_then_move" subst_value="true">workspace: $(arg workspace)</rosparam>
+    <!-- the caps follow the base: a Burger is not asked for more than it gives -->
+    <rosparam ns="first_turn_then_move" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
   </group>
 </launch>

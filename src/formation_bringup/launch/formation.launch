@@ -26,6 +26,7 @@
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
+  <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
@@ -47,6 +48,9 @@
     <param name="pace_timeout" value="5.0"/>
     <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours -->
     <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') else 0.0)"/>
+    <!-- the robots' bases and localization (headless_turtlesim.bases); the pose noise seeded as the spawn -->
+    <param name="base" value="$(arg base)"/>
+    <param if="$(eval arg('base') != 'ideal')" name="noise_seed" value="$(arg seed)"/>
   </node>
   <node if="$(eval arg('sim') == 'turtlesim')" pkg="turtlesim" type="turtlesim_node" name="turtlesim"
         output="screen" respawn="$(arg respawn)" required="$(arg required)"/>
@@ -75,6 +79,7 @@
         output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <!-- the agents and the arena come from the formation node's ~status -->
     <param name="safety_distance" value="$(arg safety_distance)"/>
+    <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>   <!-- the base's caps -->
   </node>
 
   <!-- safety:=robot with a simulator that has no team_poses of its own (sim:=turtlesim): every
@@ -92,7 +97,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) workspace:='$(arg workspace)'"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) base:=$(arg base) workspace:='$(arg workspace)'"/>
 
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"

@@ -19,6 +19,7 @@
   <arg name="formation" default="square"/>
   <arg name="jitter" default="0.0"/>
   <arg name="pose_conv" default="true"/>
+  <arg name="base" default="ideal"/>   <!-- the robots' base (turtlebot2, turtlebot3): the caps follow it -->
 
   <param name="/use_sim_time" value="false"/>
   <machine name="lab" address="localhost" default="true"/>
@@ -37,6 +38,7 @@
       <arg name="neighbours" value="{turtle1: 0.3333333333333333, turtle2: 0.3333333333333333, turtle3: 0.3333333333333333}"/>
       <arg name="jitter" value="$(arg jitter)"/>
       <arg name="pose_conv" value="$(arg pose_conv)"/>
+      <arg name="base" value="$(arg base)"/>
     </include>
   </group>
   <group ns="turtle1">
@@ -45,6 +47,7 @@
       <arg name="neighbours" value="{turtle0: 0.3333333333333333, turtle2: 0.3333333333333333, turtle3: 0.3333333333333333}"/>
       <arg name="jitter" value="$(arg jitter)"/>
       <arg name="pose_conv" value="$(arg pose_conv)"/>
+      <arg name="base" value="$(arg base)"/>
     </include>
   </group>
   <group ns="turtle2">
@@ -53,6 +56,7 @@
       <arg name="neighbours" value="{turtle0: 0.3333333333333333, turtle1: 0.3333333333333333, turtle3: 0.3333333333333333}"/>
       <arg name="jitter" value="$(arg jitter)"/>
       <arg name="pose_conv" value="$(arg pose_conv)"/>
+      <arg name="base" value="$(arg base)"/>
     </include>
   </group>
   <group ns="turtle3">
@@ -61,6 +65,7 @@
       <arg name="neighbours" value="{turtle0: 0.3333333333333333, turtle1: 0.3333333333333333, turtle2: 0.3333333333333333}"/>
       <arg name="jitter" value="$(arg jitter)"/>
       <arg name="pose_conv" value="$(arg pose_conv)"/>
+      <arg name="base" value="$(arg base)"/>
     </include>
   </group>
 </launch>

@@ -27,6 +27,7 @@
   <arg name="central_safety" value="$(eval str(arg('safety')).lower() == 'central')"/>
   <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>
   <arg name="safety_distance" default="0.5"/>
+  <arg name="base" default="ideal"/>   <!-- ideal | turtlebot2 | turtlebot3: the controller's and the filter's caps follow the robot's base (config/base/) -->
   <node if="$(arg pose_conv)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
@@ -35,6 +36,7 @@
     <param name="frame_id" value="$(arg frame_id)"/>
     <!-- a goal beyond the arena is not followed -->
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
     <remap if="$(arg any_safety)" from="cmd_vel" to="cmd_vel_wanted"/>
   </node>
   <node if="$(arg robot_safety)" pkg="formation_safety" type="robot_safety_filter"
@@ -43,6 +45,7 @@
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <param name="safety_distance" value="$(arg safety_distance)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
+    <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
   </node>
   <node pkg="formation_stabilization" type="formation_agent" name="formation_agent" respawn="$(arg respawn)">
     <remap from="active_formation" to="$(arg coordinator)/active_formation"/>

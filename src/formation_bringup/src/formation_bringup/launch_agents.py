@@ -9,8 +9,8 @@ Usage (from a launch file): launch_agents [--sim headless|turtlesim] CONFIG.yaml
 each name:=value is passed on to every agent.launch include (``workspace:=`` replaced by the
 config's own workspace when it has one);
 one_process:=true also includes robot_nodes.launch once: one process for every agent's
-pose_conv and first_turn_then_move. --sim is checked here, so that a
-launch file given an unknown simulator stops at once with a message saying so.
+pose_conv and first_turn_then_move. --sim, safety:= and base:= are checked here, so that a
+launch file given an unknown simulator, safety mode or base stops at once with a message saying so.
 """
 import json
 import os
@@ -77,6 +77,13 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
     return '\n'.join(lines) + '\n'
 
 
+def base_profiles():
+    """The base:= names agent.launch knows: its caps files, config/base/NAME.yaml (the profiles
+    of headless_turtlesim.bases)."""
+    d = os.path.join(rospkg.RosPack().get_path('formation_bringup'), 'config', 'base')
+    return sorted(os.path.splitext(f)[0] for f in os.listdir(d) if f.endswith('.yaml'))
+
+
 def main(argv=None):
     argv = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith('__')]  # drop __name:= etc.
     if len(argv) >= 2 and argv[0] == '--sim':
@@ -107,6 +114,11 @@ def main(argv=None):
     safety = dict(args).get('safety', 'false')
     if safety.lower() not in SAFETY:
         sys.stderr.write('launch_agents: unknown safety:=%s (known: robot, central, false; true is robot)\n' % safety)
+        sys.exit(2)
+    base = dict(args).get('base', 'ideal')
+    bases = base_profiles()
+    if base not in bases:
+        sys.stderr.write('launch_agents: unknown base:=%s (known: %s)\n' % (base, ', '.join(bases)))
         sys.exit(2)
     # the arena: the config's workspace, else the workspace:= given (the simulator's world)
     if cfg.get('workspace') is not None:
