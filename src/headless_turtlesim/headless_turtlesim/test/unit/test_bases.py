@@ -245,11 +245,15 @@ class FakeHandoff:
         pass
 
 
-def world_run(base, n=300, seed=0):
+def world_run(base, n=300, seed=0, force=False):
     """Two turtles of a World with ``base`` figures (None: as before this module), driven by
-    commands stamped on the world's clock; the poses their pose topics got."""
+    commands stamped on the world's clock; the poses their pose topics got. ``force``: both
+    models are used even when the figures are ideal."""
     from headless_turtlesim.world import World
     w = World(True, 1.0, [], FakeHandoff(), internals=FakeInternals(), base=base, noise_seed=seed)
+    if force:
+        w.base_fig = w.pose_fig = base
+        w.models = True
     for k, name in enumerate(('turtle0', 'turtle1')):
         t = FakeTurtle(name)
         if w.base_fig is not None:
@@ -273,6 +277,8 @@ def test_world_ideal_is_bit_identical():
     assert all(len(p) == 300 for p in plain)
     # the last command is 1 s (62.5 steps) old at step 263: turtlesim's timeout stopped them
     assert plain[0][-1][3] == 0.0 and plain[0][250][3] != 0.0
+    # and the models themselves, given ideal's figures, change nothing either
+    assert world_run(resolve('ideal'), force=True) == plain
 
 
 def test_world_turtlebot2():
