@@ -214,8 +214,9 @@ class PoseStream:
         self.sigma = np.array([fig['pose_noise_xy'], fig['pose_noise_xy'], fig['pose_noise_theta']])
         self.noisy = bool(self.sigma.any())
         self.rng = noise_rng(seed, name)
-        self.queue = []              # [(step due, pose)]
+        self.queue = []              # [(step due, pose, step sampled)]
         self.last = None             # the latest pose delivered
+        self.last_sampled = None     # the step it was taken at (team_poses stamps it so)
 
     def sampled(self, step):
         """True if ``step`` takes a sample: the first step at or after each multiple of 1/rate."""
@@ -231,11 +232,10 @@ class PoseStream:
                 n = self.rng.standard_normal(3) * self.sigma
                 x, y, theta, lin, ang = pose
                 pose = (x + float(n[0]), y + float(n[1]), float(normalize_angle(theta + float(n[2]))), lin, ang)
-            self.queue.append((step + self.delay, pose))
+            self.queue.append((step + self.delay, pose, step))
         out = None
         q = self.queue
         while q and q[0][0] <= step:
-            out = q.pop(0)[1]
-        if out is not None:
-            self.last = out
+            _, out, sampled = q.pop(0)
+            self.last, self.last_sampled = out, sampled
         return out

@@ -7,6 +7,8 @@ import rospy
 from formation_msgs.msg import TeamPoses
 from geometry_msgs.msg import Pose2D
 
+from headless_turtlesim.kinematics import DT
+
 
 class TeamPosesPublisher:
     """Publishes ``team_poses`` at the first step at or after each multiple of 1/rate s."""
@@ -17,9 +19,10 @@ class TeamPosesPublisher:
         self.next = None
         self.pub = rospy.Publisher(topic, TeamPoses, queue_size=1)
 
-    def step(self, now, stamp, names, poses):
+    def step(self, now, stamp, names, poses, ages=None):
         """``now`` s of the clock the simulator steps on, ``stamp`` the rospy.Time of the step,
-        ``names`` and ``poses`` (x, y, theta, ...) of every turtle."""
+        ``names`` and ``poses`` (x, y, theta, ...) of every turtle; ``ages`` how many steps
+        before this one each pose was taken (default: all now), for its own stamp."""
         if self.next is not None and now < self.next and self.next - now <= self.period:
             return
         # the next multiple of the period (also after time went back: a reset or restart)
@@ -29,5 +32,8 @@ class TeamPosesPublisher:
         msg.header.frame_id = self.frame_id
         msg.names = list(names)
         msg.poses = [Pose2D(p[0], p[1], p[2]) for p in poses]
-        msg.stamps = [stamp] * len(msg.names)
+        if ages is None or not any(ages):
+            msg.stamps = [stamp] * len(msg.names)
+        else:
+            msg.stamps = [stamp - rospy.Duration.from_sec(a * DT) for a in ages]
         self.pub.publish(msg)

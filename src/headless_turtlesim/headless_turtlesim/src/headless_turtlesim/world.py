@@ -123,17 +123,24 @@ class World:
         return self.canvas.with_turtles(zip(sw.x.tolist(), sw.yq.tolist(), sw.theta.tolist()))
 
     def _localized(self, poses):
-        """What each turtle's pose stream gives at this step (None: no pose this step), and
-        the latest pose each has given (its true pose before the first) for team_poses."""
-        out, latest = [], []
+        """What each turtle's pose stream gives at this step (None: no pose this step), the
+        latest pose each has given (its true pose before the first) for team_poses, and how many
+        steps old each of those is (0: taken this step)."""
+        out, latest, ages = [], [], []
         for t, p in zip(self.turtles, poses):
             if t.stream is None:
                 out.append(p)
                 latest.append(p)
+                ages.append(0)
             else:
                 out.append(t.stream.step(self.step_count, p))
-                latest.append(t.stream.last if t.stream.last is not None else p)
-        return out, latest
+                if t.stream.last is None:
+                    latest.append(p)
+                    ages.append(0)
+                else:
+                    latest.append(t.stream.last)
+                    ages.append(self.step_count - t.stream.last_sampled)
+        return out, latest, ages
 
     # -- the tick ------------------------------------------------------------------------------
     def tick(self, now):
@@ -178,11 +185,13 @@ class World:
         xs, yqs = sw.x.tolist(), sw.yq.tolist()
         subscribed = self.internals.subscribed   # publish() costs ~20 us even to nobody
         poses = team_poses = sw.poses()
+        ages = None
         if self.models:
-            poses, team_poses = self._localized(poses)
+            poses, team_poses, ages = self._localized(poses)
         if self.team is not None:
+            # each pose stamped when it was taken: a late localization's poses are that old
             self.team.step(now, rospy.Time.from_sec(now) if self.sim_time else rospy.Time.now(),
-                           [t.name for t in turtles], team_poses)
+                           [t.name for t in turtles], team_poses, ages=ages)
         for i, (t, p) in enumerate(zip(turtles, poses)):
             if p is not None and subscribed(t.pose_pub):
                 m = t.pose_msg

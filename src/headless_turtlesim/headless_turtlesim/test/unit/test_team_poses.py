@@ -49,3 +49,25 @@ def test_time_going_back_starts_afresh(monkeypatch):
     for now in (10.0, 10.016, 0.016, 0.032):           # a reset or a restarted clock
         pub.step(now, rospy.Time.from_sec(now), ['a'], [(0, 0, 0)])
     assert len(pub.pub.sent) == 2
+
+
+def test_a_late_localization_stamps_each_pose_when_it_was_taken(monkeypatch):
+    # a pose stream 2 steps late (bases.PoseStream): its pose is stamped 32 ms before the step,
+    # so the per-robot filters inflate it by the distance the robot could have moved since
+    monkeypatch.setattr(team_poses.rospy, 'Publisher', FakePublisher)
+    pub = team_poses.TeamPosesPublisher(20.0)
+    now = 1.0
+    pub.step(now, rospy.Time.from_sec(now), ['a', 'b'], [(0, 0, 0), (1, 1, 0)], ages=[2, 0])
+    m = pub.pub.sent[-1]
+    assert abs((m.header.stamp - m.stamps[0]).to_sec() - 2 * DT) < 1e-9
+    assert m.stamps[1] == m.header.stamp
+
+
+def test_a_pose_stream_remembers_when_its_latest_pose_was_taken():
+    from headless_turtlesim import bases
+    fig = dict(bases.resolve('turtlebot2'))
+    s = bases.PoseStream(fig, 0, 'turtle0')
+    delay = bases.steps(fig['pose_latency'])
+    for k in range(1, 10):
+        s.step(k, (float(k), 0.0, 0.0, 0.0, 0.0))
+    assert s.last_sampled == 9 - delay
