@@ -56,7 +56,7 @@
     <group if="$(arg robot_safety)" ns="safety_filter">
       <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
       <param name="safety_distance" value="$(arg safety_distance)"/>
-      <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
+      <rosparam if="$(eval arg('base') != 'ideal')" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
     </group>
     <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
           respawn="$(arg respawn)">
@@ -67,7 +67,8 @@
     </node>
     <!-- the arena: a goal beyond it is not followed -->
     <rosparam ns="first_turn_then_move" subst_value="true">workspace: $(arg workspace)</rosparam>
-    <!-- the caps follow the base: a Burger is not asked for more than it gives -->
-    <rosparam ns="first_turn_then_move" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
+    <!-- the caps follow the base: a Burger is not asked for more than it gives (ideal loads
+         nothing: the nodes' own defaults, and a robot's own cap set beside the launch stays) -->
+    <rosparam if="$(eval arg('base') != 'ideal')" ns="first_turn_then_move" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
   </group>
 </launch>

@@ -79,7 +79,7 @@
         output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <!-- the agents and the arena come from the formation node's ~status -->
     <param name="safety_distance" value="$(arg safety_distance)"/>
-    <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>   <!-- the base's caps -->
+    <rosparam if="$(eval arg('base') != 'ideal')" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>   <!-- the base's caps -->
   </node>
 
   <!-- safety:=robot with a simulator that has no team_poses of its own (sim:=turtlesim): every

@@ -36,7 +36,7 @@
     <param name="frame_id" value="$(arg frame_id)"/>
     <!-- a goal beyond the arena is not followed -->
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
-    <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
+    <rosparam if="$(eval arg('base') != 'ideal')" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
     <remap if="$(arg any_safety)" from="cmd_vel" to="cmd_vel_wanted"/>
   </node>
   <node if="$(arg robot_safety)" pkg="formation_safety" type="robot_safety_filter"
@@ -45,7 +45,7 @@
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <param name="safety_distance" value="$(arg safety_distance)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
-    <rosparam command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
+    <rosparam if="$(eval arg('base') != 'ideal')" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
   </node>
   <node pkg="formation_stabilization" type="formation_agent" name="formation_agent" respawn="$(arg respawn)">
     <remap from="active_formation" to="$(arg coordinator)/active_formation"/>

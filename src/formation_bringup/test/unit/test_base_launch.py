@@ -44,6 +44,11 @@ def test_a_caps_file_per_profile_within_its_base():
 @pytest.mark.parametrize('safety', ['robot', 'false'])
 def test_agent_caps_follow_the_base(base, safety):
     params, _ = load('agent.launch', ['agent:=turtle0', WORKSPACE, 'safety:=' + safety, 'base:=' + base])
+    if base == 'ideal':
+        # nothing loaded: the nodes' own defaults (ideal.yaml's), and a cap set beside the launch
+        # stays (robot_names.test sets turtle2's)
+        assert not [k for k in params if k.endswith(('/max_linear', '/max_angular'))]
+        return
     c = caps(base)
     assert params['/turtle0/first_turn_then_move/max_linear'] == c['max_linear']
     assert params['/turtle0/first_turn_then_move/max_angular'] == c['max_angular']
@@ -54,7 +59,7 @@ def test_agent_caps_follow_the_base(base, safety):
 
 def test_agent_default_is_ideal():
     params, _ = load('agent.launch', ['agent:=turtle0', WORKSPACE])
-    assert params['/turtle0/first_turn_then_move/max_linear'] == 0.5
+    assert '/turtle0/first_turn_then_move/max_linear' not in params    # its own default, 0.5
 
 
 @pytest.mark.parametrize('base', sorted(PROFILES))
@@ -62,7 +67,7 @@ def test_formation_launch_passes_the_base(base):
     params, cfg = load('formation.launch', ['base:=' + base, 'safety:=central', 'seed:=3'])
     assert params['/turtlesim/base'] == base
     assert params.get('/turtlesim/noise_seed') == (None if base == 'ideal' else 3)
-    assert params['/safety_filter/max_linear'] == caps(base)['max_linear']
+    assert params.get('/safety_filter/max_linear') == (None if base == 'ideal' else caps(base)['max_linear'])
     agents = [n for n in cfg.nodes if n.name == 'agents'][0]
     assert 'base:=%s' % base in agents.args
 
