@@ -1,5 +1,5 @@
 """No test starts a process it may leave behind: every process a test (a rostest checker, a unit
-test) starts goes through formation_common.processes (``started``, ``run``, ``roslaunch``),
+test) starts goes through formation_common.processes (``started``, ``run``),
 which stops it, its session and all it started on every way out. This check reads every test
 file's source (an AST walk) and fails on a direct subprocess / os process call."""
 import ast
@@ -58,7 +58,7 @@ def test_no_test_starts_a_process_by_itself():
             for line, call in stray_calls(f.read(), path):
                 bad.append('%s:%d: %s' % (os.path.relpath(path, ROOT), line, call))
     assert bad == [], ('these tests start processes themselves; use formation_common.processes '
-                       '(started / run / roslaunch), which stops them on every way out:\n' + '\n'.join(bad))
+                       '(started / run), which stops them on every way out:\n' + '\n'.join(bad))
 
 
 def test_the_check_sees_each_way_of_calling():

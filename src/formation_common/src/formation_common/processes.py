@@ -161,16 +161,6 @@ def run(args, timeout, check=False, **popen):
         return subprocess.CompletedProcess(args, proc.returncode, out, err)
 
 
-@contextlib.contextmanager
-def roslaunch(args, quiet=False):
-    """``with roslaunch([...]) as proc:`` start_roslaunch, and stop_roslaunch on leaving."""
-    proc = start_roslaunch(args, quiet=quiet)
-    try:
-        yield proc
-    finally:
-        stop_roslaunch(proc)
-
-
 def wait_for_launch(proc, param='/use_sim_time', timeout=60.0):
     """Waits until the launch's master is up with its parameters loaded (``param`` set), so that
     a rospy client initialised afterwards picks up /use_sim_time. False on timeout or exit."""
