@@ -23,6 +23,7 @@
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
   <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
+  <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
   <arg name="exit_when_done" default="true" doc="the launch ends after the scenario summary"/>
   <include file="$(find formation_bringup)/launch/series.launch" pass_all_args="true">

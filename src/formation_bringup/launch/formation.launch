@@ -27,6 +27,7 @@
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
   <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
+  <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
@@ -42,6 +43,10 @@
     <!-- keep pace with the drivers: no step more than one control period (the controllers' and
          the safety filter's 20 Hz) past any driven turtle's last cmd_vel -->
     <param name="pace" value="0.05"/>
+    <!-- /clock and the poses once per control period, not every 16 ms step: every driver's
+         period is a multiple of 50 ms, so each still ticks at the step it would with /clock
+         every step, for a third of the messages (doc/pacing.md) -->
+    <param name="publish_period" value="$(arg publish_period)"/>
     <!-- ... and wait up to 5 wall s for a driver's next command before it is left behind (a
          paused controller): the node's 1 s left a loaded machine's slow robot_nodes behind, and
          the robots drove on unfiltered in simulated time (distributed swap8: 0.43 m) -->

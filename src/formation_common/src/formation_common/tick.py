@@ -15,13 +15,26 @@ class TickRate(object):
     the period, as ros::Rate's), and the time is tested under rospy's time condition, which
     /clock notifies after it sets the time. On wall time it is rospy.Rate. Raises what
     Rate.sleep raises (ROSInterruptException at shutdown, ROSTimeMovedBackwardsException).
+
+    Under simulated time the ticks are whole multiples of the period of ROS time (0.05, 0.10,
+    ... s at 20 Hz), whenever the node started: every driver of a rate ticks at the same steps,
+    a restarted one too, and a simulator that publishes /clock only once per control period
+    (headless_turtlesim ``~publish_period``) publishes at each of those ticks.
     """
 
     def __init__(self, hz):
         self.period = rospy.Duration.from_sec(1.0 / hz)
         self.wall = rospy.rostime.is_wallclock()
         self.rate = rospy.Rate(hz) if self.wall else None
-        self.last = rospy.rostime.get_rostime()
+        self.last = self._aligned(rospy.rostime.get_rostime())
+
+    def _aligned(self, t):
+        """The last multiple of the period at or before ``t`` (wall time: ``t``)."""
+        if self.wall:
+            return t
+        p = self.period.to_nsec()
+        ns = t.to_nsec() // p * p
+        return rospy.Time(ns // 1000000000, ns % 1000000000)
 
     def sleep(self):
         if self.wall:
@@ -41,7 +54,7 @@ class TickRate(object):
                     break
                 cond.wait(0.5)
         # a tick more than two periods late (a stall, a paused simulator) starts afresh
-        self.last = now if now - target > self.period * 2 else target
+        self.last = self._aligned(now) if now - target > self.period * 2 else target
 
 
 def run_ticks(nodes, rate_hz):

@@ -22,14 +22,15 @@ def sim_clock():
     rospy.rostime._rostime_current, rospy.rostime._rostime_initialized = saved
 
 
-def run_clock(set_time, ticks, n_steps, late=False, expect=None):
+def run_clock(set_time, ticks, n_steps, late=False, expect=None, steps=None):
     """Steps a clock of STEP; returns the time each tick saw. ``late``: after each tick the
     sleeper works on until the clock has moved one step more before it sleeps again.
 
     No wall-clock sleep stands in for synchronisation: at a step that reaches the next expected
     tick (``expect``, default EXPECTED), the stepper waits (up to 5 s) for the sleeper to record
     a tick before it steps on; between those it steps at once (a sleeper that misses a clock
-    would record a later time, and the comparison fails)."""
+    would record a later time, and the comparison fails). ``steps``: the steps the clock is set
+    at (default every one)."""
     expect = EXPECTED if expect is None else expect
     rate = TickRate(20.0)
     seen = []
@@ -49,6 +50,8 @@ def run_clock(set_time, ticks, n_steps, late=False, expect=None):
     th = threading.Thread(target=loop, daemon=True)
     th.start()
     for k in range(1, n_steps + 1):
+        if steps is not None and k not in steps:
+            continue
         if done.is_set():
             break
         set_time(k * STEP)
@@ -89,3 +92,19 @@ def test_time_going_back_raises(sim_clock):
     sim_clock(0.5)
     th.join(2.0)
     assert err, 'no ROSTimeMovedBackwardsException'
+
+
+def test_ticks_are_multiples_of_the_period_whenever_the_driver_started(sim_clock):
+    # a driver started at 0.032 s (or restarted) ticks at 0.05, 0.10, ... as one started at 0:
+    # the simulator's once-per-period /clock (~publish_period) comes at exactly those steps
+    sim_clock(0.032)
+    assert run_clock(sim_clock, 6, 40) == EXPECTED
+
+
+# headless_turtlesim.pacing.publish_due(step, 50 ms): the steps of a /clock once per 50 ms
+PUBLISHED = {1, 4, 7, 10, 13, 16, 19, 22, 25}
+
+
+def test_a_clock_once_per_period_gives_the_same_ticks(sim_clock):
+    sim_clock(0.032)
+    assert run_clock(sim_clock, 6, 40, steps=PUBLISHED) == EXPECTED

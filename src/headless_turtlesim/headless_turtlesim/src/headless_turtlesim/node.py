@@ -15,6 +15,12 @@ Private parameters:
       it to the drivers' control period (formation.launch: 0.05, the controllers' 20 Hz).
   ~pace_timeout (float, wall s, 1.0): stop waiting for a turtle whose commands have not come
       for this long (a paused or dead driver) until its next command.
+  ~publish_period (float s of simulated time, 0 = every step, turtlesim's): with /use_sim_time
+      true, publish /clock and every turtle's pose and color_sensor only at the first step at
+      or after each multiple of this (the steps stay 16 ms; a pose is the turtle's latest). Set
+      it to the drivers' control period, of which every driver's period is a multiple
+      (formation.launch: 0.05): their ticks fall on the same steps as with /clock every step,
+      for a third of the messages (doc/pacing.md).
   ~team_poses_rate (float Hz of the simulator's time, 0 = off): publish every turtle's pose in
       one team_poses message at this rate (formation.launch: 20, for the per-robot safety filters).
   ~base (str, ideal): the base and localization models (headless_turtlesim.bases.PROFILES):
@@ -30,10 +36,11 @@ Private parameters:
       headless_turtlesim.rospy_internals for speed; false (or another rospy) uses public API.
 
 Topics:
-  /clock (rosgraph_msgs/Clock, published, with /use_sim_time true only): one per 16 ms step.
+  /clock (rosgraph_msgs/Clock, published, with /use_sim_time true only): one per 16 ms step
+      (or per ~publish_period).
   <turtle>/cmd_vel (geometry_msgs/Twist, subscribed, queue 1): linear.x, linear.y, angular.z.
-  <turtle>/pose (turtlesim/Pose, published every step).
-  <turtle>/color_sensor (turtlesim/Color, published every step while it has subscribers).
+  <turtle>/pose (turtlesim/Pose, published every step, or with /clock per ~publish_period).
+  <turtle>/color_sensor (turtlesim/Color, published with the pose while it has subscribers).
   team_poses (formation_msgs/TeamPoses, published at ~team_poses_rate when it is > 0): every
       turtle's x, y, theta in frame world, stamped with the step's time.
 
@@ -139,6 +146,14 @@ def main():
         pace_timeout = rospy.get_param('~pace_timeout', 1.0)
         if isinstance(pace_timeout, bool) or not valid(pace_timeout) or float(pace_timeout) <= 0:
             raise ConfigError('~pace_timeout must be a finite number of seconds > 0, got %r' % (pace_timeout,))
+        publish_period = rospy.get_param('~publish_period', 0.0)
+        if isinstance(publish_period, bool) or not valid(publish_period) or float(publish_period) < 0:
+            raise ConfigError('~publish_period must be a finite number of seconds >= 0 (0: every step), '
+                              'got %r' % (publish_period,))
+        if 0 < float(pace) < float(publish_period):
+            raise ConfigError('~publish_period (%g s) must not be longer than ~pace (%g s): a driver '
+                              'ticking every ~pace would wait for a /clock the pacing never lets come'
+                              % (float(publish_period), float(pace)))
         team_rate = rospy.get_param('~team_poses_rate', 0.0)
         if isinstance(team_rate, bool) or not valid(team_rate) or float(team_rate) < 0:
             raise ConfigError('~team_poses_rate must be a finite number of Hz >= 0 (0: off), got %r' % (team_rate,))
@@ -164,15 +179,16 @@ def main():
     team = TeamPosesPublisher(float(team_rate)) if float(team_rate) > 0 else None
     world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team,
                   base_fig, noise_seed)
-    loop = StepLoop(world, float(factor), stop)
+    loop = StepLoop(world, float(factor), stop, float(publish_period) if sim_time else 0.0)
     rospy.loginfo('Starting turtlesim with node name %s (%s)' % (rospy.get_name(), internals.describe()))
     if sim_time:
         rospy.loginfo('Simulated time: publishing /clock, %s%s' % (
             'as fast as possible' if factor == 0 else '%gx real time' % factor,
             ', paced to within %d steps of every driven turtle\'s last cmd_vel' % pacer.lead
-            if pacer else ''))
+            if pacer else '') + (', /clock and poses every %g s' % float(publish_period)
+                                 if float(publish_period) > 0 else ''))
     else:
-        for name in ('~real_time_factor', '~pace'):
+        for name in ('~real_time_factor', '~pace', '~publish_period'):
             if rospy.has_param(name):
                 rospy.logwarn('%s is ignored: /use_sim_time is not true, so turtlesim runs on wall '
                               'time at 1x' % name)
@@ -182,6 +198,8 @@ def main():
 
     def on_shutdown():
         loop.shutdown()
+        if pacer is not None:
+            rospy.loginfo(loop.pacing_summary())
         if on_exit:
             try:
                 png.write(path, world.picture())

@@ -147,3 +147,27 @@ class Pacer:
                         wait_for = min(wait_for, start + self.creep - now)
                     self.cond.wait(max(wait_for, 0.0))
         return released
+
+
+STEP_NS = 16000000          # one step in integer nanoseconds (kinematics.DT)
+
+
+def publish_every_ns(period):
+    """``~publish_period`` (simulated s; 0: every step) as whole nanoseconds for ``publish_due``."""
+    return int(round(float(period) * 1e9))
+
+
+def publish_due(step, every_ns, step_ns=STEP_NS):
+    """True if ``step`` publishes /clock and the poses: every step when ``every_ns`` is 0, else
+    the first step at or after each multiple of ``every_ns`` simulated ns.
+
+    Integer arithmetic, so that step 10**7 (44 hours) is as exact as step 1. A driver whose
+    period is a multiple of ``every_ns`` (formation.launch: 50 ms for the 20 Hz controllers and
+    filters, the 10 Hz formation node) sees its ticks at the very steps it sees with a /clock
+    every step (the first step at or after each multiple of its period), and the same poses, for
+    a third of the messages; the pacer's lead still reaches every such tick (a command at a
+    published step P allows P + ceil(period / dt), and the next multiple's first step is no later).
+    """
+    if every_ns <= 0 or step <= 1:
+        return True
+    return (step * step_ns) // every_ns != ((step - 1) * step_ns) // every_ns

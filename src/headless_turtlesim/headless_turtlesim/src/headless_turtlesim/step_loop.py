@@ -7,14 +7,16 @@ import rospy
 from rosgraph_msgs.msg import Clock
 
 from headless_turtlesim.kinematics import DT
+from headless_turtlesim.pacing import publish_due, publish_every_ns
 
 
 class StepLoop:
     """The thread that ticks a World: 16 ms wall-clock ticks, or sim-time steps paced to a factor."""
 
-    def __init__(self, world, real_time_factor, stop):
+    def __init__(self, world, real_time_factor, stop, publish_period=0.0):
         self.world = world
         self.factor = real_time_factor
+        self.every_ns = publish_every_ns(publish_period)   # 0: /clock and poses every step
         self.stop = stop             # set by shutdown(); the world's handoff gives up on it too
         self.clock_pub = None
         if world.sim_time:
@@ -24,6 +26,9 @@ class StepLoop:
             # the simulation once its socket buffer is full (sim time then waits for it).
             self.clock_pub = world.internals.unqueued_publisher('/clock', Clock)
         self.clock_msg = Clock()
+        self.waited = 0.0            # wall s the paced loop spent waiting for its drivers
+        self.waits = 0
+        self.started = None
         self.thread = threading.Thread(target=self._loop, name='turtlesim_step', daemon=True)
 
     def _loop(self):
@@ -71,25 +76,31 @@ class StepLoop:
         world = self.world
         period = DT / self.factor if self.factor > 0 else 0.0
         t0, k0 = time.monotonic(), 0
-        clock = self.clock_msg
-        pacer, set_time = world.pacer, world.internals.set_time
+        clock = self.clock_msg       # the last /clock published (what a stalled wait publishes again)
+        pacer, set_time, every_ns = world.pacer, world.internals.set_time, self.every_ns
         while not self.stop.is_set():
             if pacer is not None and not pacer.may_step(world.step_count):
+                w0 = time.monotonic()
                 for t, why in pacer.wait(world.step_count, self._commanded_by_anyone, self.stop,
                                          world.handoff.drain, lambda: self.clock_pub.publish(clock)):
                     rospy.loginfo('pacing: %s for %s: stepping on without waiting for it until its next '
                                   'command' % ('no cmd_vel for %g s of wall time' % pacer.timeout
                                                if why == 'timeout' else 'nothing publishes cmd_vel any more',
                                                t.name))
+                self.waited += time.monotonic() - w0
+                self.waits += 1
                 if self.stop.is_set():
                     break
             world.step_count += 1
             ns = world.step_count * 16000000         # integer nanoseconds: no drift over hours
             world.sim_now = ns * 1e-9
-            clock.clock = rospy.Time(ns // 1000000000, ns % 1000000000)
-            set_time(clock.clock)                    # our own time, without the /clock loopback
-            self.clock_pub.publish(clock)
-            world.tick(world.sim_now)
+            now = rospy.Time(ns // 1000000000, ns % 1000000000)
+            set_time(now)                            # our own time, without the /clock loopback
+            due = publish_due(world.step_count, every_ns)
+            if due:
+                clock.clock = now
+                self.clock_pub.publish(clock)
+            world.tick(world.sim_now, publish=due)
             if period:
                 delay = t0 + (world.step_count - k0) * period - time.monotonic()
                 if delay > 0:
@@ -107,7 +118,16 @@ class StepLoop:
         self.world.handoff.drain()
         self.world.clear()
         self.world.spawn_initial()
+        self.started = time.monotonic()
         self.thread.start()
+
+    def pacing_summary(self):
+        """One line on how the paced loop spent its wall time (for the log at shutdown)."""
+        pacer, world = self.world.pacer, self.world
+        wall = time.monotonic() - (self.started or time.monotonic())
+        return ('pacing: %d steps (%.1f s simulated) in %.1f s wall; waited for the drivers %d times, '
+                '%.1f s in all; %d steps let through after a %g s wait'
+                % (world.step_count, world.sim_now, wall, self.waits, self.waited, pacer.crept, pacer.creep))
 
     def shutdown(self):
         """Stop the step thread (called from rospy's shutdown hook)."""

@@ -28,6 +28,7 @@ class Turtle:
         self.base = None             # bases.BaseModel, or None: turtlesim's own (ideal)
         self.stream = None           # bases.PoseStream, or None: the true pose every step
         self.pose_msg = Pose()
+        self.pending = None          # the latest pose not yet published (~publish_period)
         self.color_msg = Color()
         # On wall time, turtlesim's queue of 1. Under sim time, lockstep (see StepLoop.__init__):
         # every pose reaches every subscriber, and one that cannot keep up slows simulated time
@@ -53,9 +54,13 @@ class Turtle:
             rospy.logwarn_throttle(1.0, 'Ignoring cmd_vel for [%s] with a non-finite or absurd value '
                                    '(linear.x=%g, linear.y=%g, angular.z=%g)' % (self.name, vx, vy, w))
             return
+        # The step is read before the command is stored: a driver that ticked at the /clock of
+        # step P answers while step_count >= P, so the stamp is never later than the arrival,
+        # and never earlier than P (the pacer then lets the simulator reach the next tick).
+        step = world.step_count
         self.cmd = (vx, vy, w, world.now())
         if world.pacer is not None:
-            world.pacer.commanded(self, world.step_count)
+            world.pacer.commanded(self, step)
 
     # -- service callbacks (rospy threads) ----------------------------------------------------
     def set_pen(self, world, req):

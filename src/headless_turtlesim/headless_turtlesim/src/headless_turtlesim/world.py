@@ -143,8 +143,10 @@ class World:
         return out, latest, ages
 
     # -- the tick ------------------------------------------------------------------------------
-    def tick(self, now):
-        """One turtlesim update: inputs, teleports, timeout, integration, clamping, publishing, pens."""
+    def tick(self, now, publish=True):
+        """One turtlesim update: inputs, teleports, timeout, integration, clamping, publishing, pens.
+        ``publish`` False (a step between two of ``~publish_period``): the poses and colours of
+        the step are not published; each turtle's next published pose is its latest then."""
         self.handoff.drain()
         sw, canvas, turtles = self.swarm, self.canvas, self.turtles
         for i, t in enumerate(turtles):
@@ -155,10 +157,6 @@ class World:
                     sw.command(i, *cmd)
                 elif cmd is not None:
                     t.base.command(cmd[0], cmd[1], cmd[2], self.step_count)
-                if self.pacer is not None and cmd is not None:
-                    # counted from the step before the one that first applies it (the callback's
-                    # stamp may be one step later when it raced the step thread)
-                    self.pacer.commanded(t, self.step_count - 1)
             if t.teleports:
                 for kind, args in t.teleports:
                     x0, y0 = sw.x[i], sw.yq[i]
@@ -193,14 +191,18 @@ class World:
             self.team.step(now, rospy.Time.from_sec(now) if self.sim_time else rospy.Time.now(),
                            [t.name for t in turtles], team_poses, ages=ages)
         for i, (t, p) in enumerate(zip(turtles, poses)):
-            if p is not None and subscribed(t.pose_pub):
-                m = t.pose_msg
-                m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
-                t.pose_pub.publish(m)
-            if subscribed(t.color_pub):
-                c = t.color_msg
-                c.r, c.g, c.b = canvas.pixel(xs[i], yqs[i])
-                t.color_pub.publish(c)
+            if p is not None:
+                t.pending = p
+            if publish:
+                p, t.pending = t.pending, None
+                if p is not None and subscribed(t.pose_pub):
+                    m = t.pose_msg
+                    m.x, m.y, m.theta, m.linear_velocity, m.angular_velocity = p
+                    t.pose_pub.publish(m)
+                if subscribed(t.color_pub):
+                    c = t.color_msg
+                    c.r, c.g, c.b = canvas.pixel(xs[i], yqs[i])
+                    t.color_pub.publish(c)
             if t.pen_on and (xs[i] != x_old[i] or yqs[i] != y_old[i]):
                 t.last_dot = canvas.line(x_old[i], y_old[i], xs[i], yqs[i], t.width, t.pen,
                                          skip=t.last_dot)

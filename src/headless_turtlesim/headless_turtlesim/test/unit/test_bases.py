@@ -229,7 +229,7 @@ class FakeTurtle:
     def __init__(self, name):
         from turtlesim.msg import Pose
         self.name, self.cmd, self.applied, self.teleports = name, None, None, []
-        self.base = self.stream = None
+        self.base = self.stream = self.pending = None
         self.pen_on, self.last_dot, self.last_warn = False, None, -math.inf
         self.pose_pub, self.color_pub, self.pose_msg = FakePub(), None, Pose()
 
@@ -245,10 +245,11 @@ class FakeHandoff:
         pass
 
 
-def world_run(base, n=300, seed=0, force=False):
+def world_run(base, n=300, seed=0, force=False, every_ns=0):
     """Two turtles of a World with ``base`` figures (None: as before this module), driven by
     commands stamped on the world's clock; the poses their pose topics got. ``force``: both
-    models are used even when the figures are ideal."""
+    models are used even when the figures are ideal. ``every_ns``: ~publish_period (ns)."""
+    from headless_turtlesim.pacing import publish_due
     from headless_turtlesim.world import World
     w = World(True, 1.0, [], FakeHandoff(), internals=FakeInternals(), base=base, noise_seed=seed)
     if force:
@@ -267,7 +268,7 @@ def world_run(base, n=300, seed=0, force=False):
         if step % 3 == 1 and step < 200:            # ~20 Hz; then silent: the timeouts act
             for k, t in enumerate(w.turtles):
                 t.cmd = (0.5 + 0.1 * k, 0.1 * k, 1.2 - k * math.sin(step), w.sim_now)
-        w.tick(w.sim_now)
+        w.tick(w.sim_now, publish=publish_due(step, every_ns))
     return [t.pose_pub.got for t in w.turtles]
 
 
@@ -297,3 +298,17 @@ def test_world_turtlebot2():
     heading = np.arctan2(np.diff(y), np.diff(x))
     moved = np.hypot(np.diff(x), np.diff(y)) > 1e-9
     assert np.allclose(np.angle(np.exp(1j * (heading[moved] - th[1:][moved]))), 0.0, atol=1e-6)
+
+
+@pytest.mark.parametrize('base', [None, 'turtlebot2'])
+def test_world_publishing_once_per_period_gives_the_same_poses_at_those_steps(base):
+    # ~publish_period 50 ms: the physics is the same, and each published pose is the one the
+    # every-step run published at that step (the latest the pose stream gave)
+    from headless_turtlesim.pacing import publish_due
+    fig = None if base is None else resolve(base, {'pose_noise_xy': 0.0, 'pose_noise_theta': 0.0})
+    every = world_run(fig)
+    grid = world_run(fig, every_ns=50000000)
+    due = [s for s in range(1, 301) if publish_due(s, 50000000)]
+    assert len(due) == 97                        # 1 and the first step at or after each 50 ms
+    for full, part in zip(every, grid):
+        assert part == [full[s - 1 - (300 - len(full))] for s in due if s - 1 - (300 - len(full)) >= 0]

@@ -1,11 +1,12 @@
 """headless_turtlesim.pacing: which steps a paced simulator may take, and when it stops waiting."""
+import math
 import threading
 import time
 
 import pytest
 
 from headless_turtlesim.kinematics import DT
-from headless_turtlesim.pacing import Pacer, lead_steps
+from headless_turtlesim.pacing import Pacer, lead_steps, publish_due, publish_every_ns
 
 
 class FakeClock:
@@ -166,3 +167,16 @@ def test_a_long_wait_lets_one_step_through_at_a_time():
     assert p.blockers(5) == ['a']                 # still driven: the next step waits again
     clock.t = 1.5                                 # more than the timeout since it first blocked
     assert p.wait(5, lambda k: True, stop) == [('a', 'timeout')]
+
+
+def test_publish_due_is_every_step_by_default_and_the_first_step_of_each_period_otherwise():
+    assert all(publish_due(s, 0) for s in range(1, 100))
+    every = publish_every_ns(0.05)
+    assert every == 50000000
+    due = [s for s in range(1, 40) if publish_due(s, every)]
+    # the first step at or after 0.05, 0.10, ... s: exactly the steps where a 20 Hz TickRate ticks
+    assert due == [1, 4, 7, 10, 13, 16, 19, 22, 25, 29, 32, 35, 38]
+    assert due[1:] == [math.ceil(round(k * 0.05 / DT, 9)) for k in range(1, 13)]
+    # integer arithmetic: exact after 10**8 steps (18.5 simulated days) as at the start
+    big = 10 ** 8 * 5   # 8e6 s, a multiple of 0.05 s, at step 5e8
+    assert publish_due(big, every) and not publish_due(big + 1, every)
