@@ -3,10 +3,10 @@
 
 Run after `make build` and sourcing devel/setup.bash:
     /usr/bin/python3 bench/closed_loop.py [--counts 4,10,20,50,100] [--runs 1] [--seed 0]
-        [--one-process] [--max-wall S] [--json FILE] [roslaunch args...]
+        [--one-process] [--rtf F] [--max-wall S] [--json FILE] [roslaunch args...]
 For each team size n it writes a formation config (turtle0..turtle{n-1}, the complete graph
 with a_ij = 1/(n-1), h = 0.25, a circle of radius 3 m; for n = 4 that is a square), runs
-`square.launch config:=FILE real_time_factor:=0 seed:=SEED` (with `one_process:=true` when
+`square.launch config:=FILE real_time_factor:=F seed:=SEED` (F: --rtf, default 0) (with `one_process:=true` when
 --one-process) on a private master, and measures, from a client node of its own:
   start-up    wall seconds from starting roslaunch to the formation node's first update (every
               agent spawned and its pose in: ~status started);
@@ -14,6 +14,8 @@ with a_ij = 1/(n-1), h = 0.25, a circle of radius 3 m; for n = 4 that is a squar
               shape error under 0.1 m, held 1 s), and the same against the lower bound of
               first_turn_then_move.control.min_time_to_goal from each spawn pose to its slot;
   rtf         simulated seconds per wall second between those two moments;
+  ceiling     the design's floor as a speed: the cores times 16 ms over the CPU one simulated
+              step takes (the profile's total): the factor with every core busy and no wait;
   cpu         CPU seconds (user + system) of every process of the launch (master, roslaunch,
               every node) from start to the formation reached, and that per wall second;
   memory      the sum of every process's peak resident set (VmHWM), MB;
@@ -50,6 +52,7 @@ from formation_common.processes import (alive, free_port, launch_processes, stop
 RADIUS = 3.0
 DT = 0.016          # turtlesim's step, simulated s
 CLK_TCK = os.sysconf('SC_CLK_TCK')
+CORES = os.cpu_count()
 
 
 def circle_config(n):
@@ -117,7 +120,7 @@ def pct(values, q):
     return float(np.percentile(values, q)) if values else None
 
 
-def one_run(n, seed, extra, wall_limit):
+def one_run(n, seed, extra, wall_limit, rtf=0.0):
     import rospy
     from geometry_msgs.msg import PoseStamped, Twist
     from rosgraph_msgs.msg import Clock, Log
@@ -128,7 +131,7 @@ def one_run(n, seed, extra, wall_limit):
     os.environ['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % free_port()
     t_launch = time.monotonic()
     proc = subprocess.Popen(['roslaunch', '--disable-title', 'formation_stabilization', 'square.launch',
-                             'config:=' + cfg_path, 'real_time_factor:=0', 'seed:=%d' % seed] + extra,
+                             'config:=' + cfg_path, 'real_time_factor:=%g' % rtf, 'seed:=%d' % seed] + extra,
                             start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     procs = set()
     try:
@@ -205,7 +208,10 @@ def one_run(n, seed, extra, wall_limit):
                 'processes': len(procs), 'latency_sim_median': pct(sims, 50), 'latency_sim_p99': pct(sims, 99),
                 'latency_wall_median': pct(walls, 50), 'latency_wall_p99': pct(walls, 99),
                 'latency_samples': len(lat), 'cpu_ms_per_step': per_step,
-                'cpu_ms_per_step_total': sum(per_step.values()), 'stale_warnings': len(stale),
+                'cpu_ms_per_step_total': sum(per_step.values()), 'asked': rtf,
+                # the design's floor: every core busy on the CPU a step needs
+                'ceiling': CORES * DT * 1e3 / sum(per_step.values()) if sum(per_step.values()) else None,
+                'stale_warnings': len(stale),
                 'stale_warnings_after_start': len(stale) - stale_at_start, 'wall_s': t_end_wall - t_launch}
     finally:
         stop_roslaunch(proc)
@@ -217,21 +223,25 @@ def one_run(n, seed, extra, wall_limit):
             pass
 
 
+def times(v):
+    return 'n/a' if v is None else '%.0f×' % v if v >= 10 else '%.1f×' % v
+
+
 def fmt(v, f):
     return 'n/a' if v is None else f % v
 
 
 def table(rows, one_process):
-    lines = ['| turtles | one_process | start-up (s) | real-time factor | time to formation (s simulated) | '
+    lines = ['| turtles | one_process | start-up (s) | real-time factor | ceiling (every core busy) | time to formation (s simulated) | '
              'ratio to the bound | CPU (s), per wall s | peak memory (MB, processes) | '
              'pose → cmd_vel latency, median / p99 (ms simulated) | (ms wall) | stale warnings |',
-             '|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
+             '|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
     for n, r in rows:
         if not r or 'error' in r:
-            lines.append('| %d | %s | %s | | | | | | | | |' % (n, one_process, (r or {}).get('error', 'failed')))
+            lines.append('| %d | %s | %s | | | | | | | | | |' % (n, one_process, (r or {}).get('error', 'failed')))
             continue
-        lines.append('| %d | %s | %.1f | %s | %.1f | %.2f | %.0f, %.2f | %.0f (%d) | %s / %s | %s / %s | %d |' % (
-            n, one_process, r['startup_s'], '%.0f×' % r['rtf'] if r['rtf'] >= 10 else '%.1f×' % r['rtf'],
+        lines.append('| %d | %s | %.1f | %s | %s | %.1f | %.2f | %.0f, %.2f | %.0f (%d) | %s / %s | %s / %s | %d |' % (
+            n, one_process, r['startup_s'], times(r['rtf']), times(r.get('ceiling')),
             r['reached_in'], r['ratio'], r['cpu_s'], r['cpu_per_wall_s'], r['peak_rss_mb'], r['processes'],
             fmt(r['latency_sim_median'] and r['latency_sim_median'] * 1e3, '%.0f'),
             fmt(r['latency_sim_p99'] and r['latency_sim_p99'] * 1e3, '%.0f'),
@@ -274,6 +284,7 @@ def main():
     ap.add_argument('--runs', type=int, default=1, help='runs per size (the median run is reported)')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--one-process', action='store_true', help='pass one_process:=true to square.launch')
+    ap.add_argument('--rtf', type=float, default=0.0, help='real_time_factor asked (0: as fast as it can)')
     ap.add_argument('--max-wall', type=float, metavar='S', help='start no new run after S wall seconds')
     ap.add_argument('--json', metavar='FILE')
     ap.add_argument('extra', nargs='*', help='more roslaunch args')
@@ -289,7 +300,8 @@ def main():
             limit = 120.0 + 3.0 * n
             if args.max_wall is not None:     # the run in flight may overrun the budget by a minute
                 limit = min(limit, max(60.0, args.max_wall - (time.monotonic() - t0) + 60.0))
-            out = subprocess.run([sys.executable, __file__, '--one', str(n), str(args.seed + k), str(limit)] + extra,
+            out = subprocess.run([sys.executable, __file__, '--one', str(n), str(args.seed + k), str(limit),
+                                  str(args.rtf)] + extra,
                                  capture_output=True, text=True)
             try:
                 r = json.loads((out.stdout.strip().splitlines() or ['null'])[-1])
@@ -318,7 +330,7 @@ def main():
 
 if __name__ == '__main__':
     if len(sys.argv) > 1 and sys.argv[1] == '--one':
-        res = one_run(int(sys.argv[2]), int(sys.argv[3]), sys.argv[5:], float(sys.argv[4]))
+        res = one_run(int(sys.argv[2]), int(sys.argv[3]), sys.argv[6:], float(sys.argv[4]), float(sys.argv[5]))
         print(json.dumps(res))
         sys.exit(0 if res and 'error' not in res else 1)
     sys.exit(main())

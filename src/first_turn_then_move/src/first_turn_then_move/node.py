@@ -9,7 +9,7 @@ from geometry_msgs.msg import PoseStamped, Twist
 from std_srvs.srv import SetBool, SetBoolResponse
 
 from formation_common.geometry import quaternion_yaw
-from formation_common.tick import run_ticks
+from formation_common.tick import loop_publisher, run_ticks
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.freshness import GOAL, POSE, Freshness, InputReport
 from first_turn_then_move.params import check_params, frame_name
@@ -46,7 +46,7 @@ class FirstTurnThenMoveNode(object):
         self.fresh = Freshness(timeout)
         self.report = InputReport(timeout, LOG_PERIOD, STALE_GRACE)
         self._next_warn = {}
-        self.pub = rospy.Publisher(names['cmd_vel'], Twist, queue_size=1)
+        self.pub = loop_publisher(names['cmd_vel'], Twist)
         self.subs = {GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
         if not local_pose:
             self.subs[POSE] = rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1)

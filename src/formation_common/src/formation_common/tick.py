@@ -71,3 +71,21 @@ def run_ticks(nodes, rate_hz):
                 node.time_jumped()
         except rospy.ROSInterruptException:
             break
+
+
+def loop_publisher(topic, data_class, wall_queue=1):
+    """A publisher of the paced loop's messages (commands, robot poses, goals).
+
+    Under simulated time a synchronous one (``queue_size=None``): the message is written to
+    every subscriber's socket in the publishing thread, as the simulator writes its poses, with
+    no writer thread per connection to wake (a rospy hop: 86-94 us so, 144-164 us through the
+    queue; doc/pacing.md), and a simulator that keeps pace with its drivers waits for it anyway.
+    On wall time (a robot) rospy's queue of ``wall_queue`` (1): a slow link must not block the
+    control loop, and the newest message is the one that matters.
+    """
+    if rospy.rostime.is_wallclock():
+        return rospy.Publisher(topic, data_class, queue_size=wall_queue)
+    import warnings
+    with warnings.catch_warnings():          # rospy warns about queue_size=None on purpose
+        warnings.simplefilter('ignore', SyntaxWarning)
+        return rospy.Publisher(topic, data_class, queue_size=None)

@@ -108,3 +108,15 @@ PUBLISHED = {1, 4, 7, 10, 13, 16, 19, 22, 25}
 def test_a_clock_once_per_period_gives_the_same_ticks(sim_clock):
     sim_clock(0.032)
     assert run_clock(sim_clock, 6, 40, steps=PUBLISHED) == EXPECTED
+
+
+def test_loop_publisher_is_synchronous_on_sim_time_and_queued_on_wall_time(monkeypatch, sim_clock):
+    from formation_common import tick
+    made = []
+    monkeypatch.setattr(rospy, 'Publisher', lambda topic, cls, **kw: made.append((topic, kw)))
+    tick.loop_publisher('cmd_vel', object)                      # sim_clock: simulated time
+    monkeypatch.setattr(rospy.rostime, 'is_wallclock', lambda: True)
+    tick.loop_publisher('cmd_vel', object)
+    tick.loop_publisher('robot_pose', object, wall_queue=10)
+    assert made == [('cmd_vel', {'queue_size': None}), ('cmd_vel', {'queue_size': 1}),
+                    ('robot_pose', {'queue_size': 10})]

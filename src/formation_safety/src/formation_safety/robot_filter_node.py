@@ -37,6 +37,7 @@ import time
 import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Bool, Float64
+from formation_common.tick import loop_publisher
 
 from formation_common import params as checks
 from formation_common.geometry import planar_pose
@@ -97,7 +98,7 @@ class RobotFilterNode:
         self.pose, self.pose_t = None, None
         self.blocked = False
         self._next_warn = {}
-        self.cmd_pub = rospy.Publisher(names['cmd_vel'], Twist, queue_size=1)
+        self.cmd_pub = loop_publisher(names['cmd_vel'], Twist)
         self.closest_pub = rospy.Publisher(private + 'closest', Float64, queue_size=1)
         self.blocked_pub = rospy.Publisher(private + 'blocked', Bool, queue_size=1, latch=True)
         self.blocked_pub.publish(Bool(False))

@@ -29,6 +29,7 @@ import numpy as np
 import rosgraph.names
 import rospy
 from geometry_msgs.msg import PoseStamped
+from formation_common.tick import loop_publisher
 
 from formation_stabilization import config, distributed, node_common
 from formation_msgs.msg import ActiveFormation
@@ -42,7 +43,7 @@ class AgentNode:
         self.agent = distributed.Agent(cfg)
         self.lock = threading.Lock()
         self.rng = np.random.default_rng(cfg.seed)
-        self.goal_pub = rospy.Publisher('goal', PoseStamped, queue_size=1)
+        self.goal_pub = loop_publisher('goal', PoseStamped)
         parent = rosgraph.names.namespace(rospy.get_namespace().rstrip('/') or '/')
         self.topics = {cfg.name: 'robot_pose'}
         for j in cfg.neighbours:

@@ -28,6 +28,7 @@ import numpy as np
 import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
+from formation_common.tick import loop_publisher
 
 from formation_msgs.msg import FormationStatus
 
@@ -51,7 +52,7 @@ class FormationNode:
         # every step then costs O(edges), and a 10,000-agent ring needs 0.5 MB, not 800 MB.
         self.a = algorithm.preferred(cfg.adjacency)
         self._select(cfg.formation, cfg.formations[cfg.formation], cfg.theta)
-        self.goal_pubs = [rospy.Publisher('%s/goal' % name, PoseStamped, queue_size=1) for name in cfg.agents]
+        self.goal_pubs = [loop_publisher('%s/goal' % name, PoseStamped) for name in cfg.agents]
         self.error_pub = rospy.Publisher('~shape_error', Float64, queue_size=1)
         self.status_pub = rospy.Publisher('~status', FormationStatus, queue_size=5, latch=True)
         self.change = 0                   # formation and rotation changes so far

@@ -3,7 +3,11 @@ system, publishes each step on ~events and ends with a pass/fail summary.
 
 Private parameters:
     ~series         1, 2 or 3 (required): see formation_testbed.series.SERIES
-    ~step_timeout   seconds (ROS time) a step may take before the series fails (240.0)
+    ~step_timeout   seconds (ROS time) a step may take before the series fails (240.0), counted
+                    from the step's start or, when later, from the formation's start (every
+                    agent's pose in: a start-up under simulated time, with nothing driving the
+                    simulator yet, can take minutes of simulated time on a loaded machine)
+    ~start_timeout  wall seconds a step waits for the formation to start at all (120.0)
     ~drive_distance metres the top-left turtle is driven away in series 2 (3.0)
     ~drive_speed    m/s of that drive (0.5)
     ~params_out     path (optional): the formation node's parameters are written there as YAML
@@ -49,6 +53,7 @@ class Scenario:
     def __init__(self, series):
         self.series = series
         self.step_timeout = float(rospy.get_param('~step_timeout', 240.0))
+        self.start_timeout = float(rospy.get_param('~start_timeout', 120.0))
         self.drive_distance = float(rospy.get_param('~drive_distance', 3.0))
         self.drive_speed = float(rospy.get_param('~drive_speed', 0.5))
         self.cond = threading.Condition()
@@ -91,17 +96,24 @@ class Scenario:
 
     def wait_for(self, ready, what, timeout=None):
         """Waits (on the status and pose callbacks, no polling) until ready(status) holds;
-        StepFailed after ``timeout`` s of ROS time (step_timeout by default)."""
+        StepFailed after ``timeout`` s of ROS time (step_timeout by default) from the wait's
+        start or the formation's, the later, or after start_timeout wall s without any start."""
         timeout = self.step_timeout if timeout is None else timeout
-        t0 = rospy.get_time()
+        t0, w0 = rospy.get_time(), time.monotonic()
         with self.cond:
             while not rospy.is_shutdown():
-                if self.status is not None and ready(self.status):
-                    return self.status
-                if rospy.get_time() - t0 > timeout:
-                    st = self.status
+                st = self.status
+                if st is not None and ready(st):
+                    return st
+                started = st.started.to_sec() if st is not None else 0.0
+                if started > 0 and rospy.get_time() - max(t0, started) > timeout:
                     raise StepFailed('%s not within %.0f s (shape error %s)'
-                                     % (what, timeout, None if st is None else round(st.shape_error, 4)))
+                                     % (what, timeout, round(st.shape_error, 4)))
+                if started <= 0 and time.monotonic() - w0 > max(timeout, self.start_timeout):
+                    raise StepFailed('%s: the formation did not start within %.0f wall s (%s)'
+                                     % (what, max(timeout, self.start_timeout),
+                                        'no status' if st is None else
+                                        'waiting for ' + (', '.join(st.waiting) or 'its first update')))
                 self.cond.wait(0.5)   # woken by every status; the timeout only re-checks shutdown
         raise StepFailed('shut down while waiting for ' + what)
 

@@ -10,6 +10,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from turtlesim.msg import Pose
+from formation_common.tick import loop_publisher
 
 from pose_conv.conversion import turtle_pose_to_pose3d
 from pose_conv.params import check_params
@@ -37,7 +38,7 @@ class PoseConv(object):
         self.label = label
         self._next_warn = 0.0
         self.local = list(local)
-        self.pub = rospy.Publisher(robot_pose_topic, PoseStamped, queue_size=10)
+        self.pub = loop_publisher(robot_pose_topic, PoseStamped, wall_queue=10)
         if publish_tf:
             self.broadcaster = broadcaster or tf2_ros.TransformBroadcaster()
         else:
