@@ -57,6 +57,17 @@ def plan(seeds):
         ('ttf_0x', 'time_to_formation.py', ['--seeds', s, '--rtf', '0']),
         # the report's system (no safety filter: bench/safety.py measures that), by team size,
         # robot side as separate processes and as one; each takes half of what is left
+        # the paced loop as a user starts it (default safety, per robot), at rtf 0 and at asked
+        # factors, with /clock every step (publish_period:=0) beside the default once per period
+        ('paced_default', 'closed_loop.py', ['--counts', '4', '--runs', '3']),
+        ('paced_every_step', 'closed_loop.py', ['--counts', '4', '--runs', '3', 'publish_period:=0']),
+        ('paced_one_process', 'closed_loop.py', ['--counts', '4', '--runs', '3', '--one-process']),
+        ('paced_one_process_every_step', 'closed_loop.py', ['--counts', '4', '--runs', '3', '--one-process',
+                                                            'publish_period:=0']),
+        ('paced_asked_5', 'closed_loop.py', ['--counts', '4', '--rtf', '5']),
+        ('paced_asked_10', 'closed_loop.py', ['--counts', '4', '--rtf', '10']),
+        ('paced_asked_20', 'closed_loop.py', ['--counts', '4', '--rtf', '20']),
+        ('paced_50_one_process', 'closed_loop.py', ['--counts', '50', '--one-process']),
         ('closed_loop_one_process', 'closed_loop.py', ['--counts', '4,10,20,50,100', '--one-process',
                                                        'safety:=false']),
         ('closed_loop', 'closed_loop.py', ['--counts', '4,10,20,50,100', 'safety:=false']),
@@ -147,6 +158,36 @@ def algorithm_tables(results):
     return f['markdown'] + ('\n\n' + f['crossover_markdown'] if f.get('crossover_markdown') else '')
 
 
+PACED = [('paced_default', 'default launch (separate nodes)', 0), ('paced_every_step', '… with `publish_period:=0`', 0),
+         ('paced_one_process', '`one_process:=true`', 0),
+         ('paced_one_process_every_step', '… with `publish_period:=0`', 0),
+         ('paced_asked_5', 'default launch', 5), ('paced_asked_10', 'default launch', 10),
+         ('paced_asked_20', 'default launch', 20), ('paced_50_one_process', '`one_process:=true`', 0)]
+
+
+def paced_table(results):
+    """The paced loop as a user starts it: measured factor against the asked one and against the
+    design's ceiling (every core busy on the CPU a step needs)."""
+    lines = ['| launch | turtles | asked | real-time factor (median of runs) | runs | ceiling (every core busy) | '
+             'share of the ceiling | time to formation (s simulated) | stale warnings after the start |',
+             '|---|---:|---:|---:|---|---:|---:|---:|---:|']
+    def x(v):
+        return 'n/a' if v is None else ('%.0f×' % v if v >= 10 else '%.1f×' % v)
+    for key, what, asked in PACED:
+        f = _fig(results, key)
+        if not f or not f.get('rows'):
+            lines.append('| %s | | %s | %s | | | | | |' % (what, asked or 'as fast as it can', _missing(results, [key], key)))
+            continue
+        r = f['rows'][0]
+        runs = [q for q in f['runs'].get(str(r['turtles']), []) if q and 'error' not in q]
+        lines.append('| %s | %d | %s | **%s** | %s | %s | %s | %.1f | %d |' % (
+            what, r['turtles'], '%g×' % asked if asked else 'as fast as it can (0)', x(r.get('rtf')),
+            ', '.join(x(q['rtf']) for q in runs), x(r.get('ceiling')),
+            '%.0f %%' % (100 * r['rtf'] / r['ceiling']) if r.get('ceiling') else 'n/a',
+            r.get('reached_in', float('nan')), r.get('stale_warnings_after_start', 0)))
+    return '\n'.join(lines)
+
+
 def closed_loop_tables(results):
     out = []
     for key in ('closed_loop_one_process', 'closed_loop'):
@@ -177,6 +218,11 @@ def markdown(meta, results):
            '## Simulator speed (`bench/sim_rtf.py`, `~real_time_factor` 0, times real time)', '',
            simulator_table(results), '',
            '## Time to formation (`bench/time_to_formation.py`, square.launch)', '', ttf_table(results), '',
+           '## The paced loop as a user starts it (`bench/closed_loop.py`, square.launch, default `safety:=robot`)', '',
+           'Four turtles (the report\'s square) unless said; seed 0. The ceiling is the design\'s floor as a '
+           'speed: the cores times 16 ms over the CPU one simulated step takes in every process of the '
+           'launch. [doc/pacing.md](../doc/pacing.md) says where the time goes.', '',
+           paced_table(results), '',
            '## The closed loop by team size (`bench/closed_loop.py`, square.launch, `real_time_factor:=0`, '
            '`safety:=false`)', '',
            'Complete graph, a circle of radius 3 m, seed 0, one run per size; CPU and memory of every process '

@@ -158,6 +158,11 @@ def benchmarks_md(data, ra=None):
         'dozen Python processes on the machine\'s cores, so these figures move most with its load.', '',
         '## Time to formation (`bench/time_to_formation.py`, square.launch)', '',
         ra.ttf_table(results), '', ttf_notes(data), '',
+        '## The paced loop as a user starts it (`bench/closed_loop.py`, square.launch, default `safety:=robot`)', '',
+        'Four turtles (the report\'s square) unless said; seed 0. The ceiling is the design\'s floor as a '
+        'speed: the cores times 16 ms over the CPU one simulated step takes in every process of the '
+        'launch. [pacing.md](pacing.md) says where the time goes.', '',
+        ra.paced_table(results), '',
         '## The closed loop by team size (`bench/closed_loop.py`, square.launch, `real_time_factor:=0`, '
         '`safety:=false`)', '',
         'Complete graph, a circle of radius 3 m, seed 0, one run per size; CPU and memory of every process '
