@@ -179,15 +179,19 @@ def benchmarks_md(data, ra=None):
     return '\n'.join(out) + '\n'
 
 
+def _seeds(n):
+    return '%d seed%s' % (n, '' if n == 1 else 's')
+
+
 def readme_block(data):
     meta = data['meta']
     one, zero = _fig(data, 'ttf_1x'), _fig(data, 'ttf_0x')
     lines = [BEGIN]
     if one and one.get('summary'):
         text = ('Time to formation, square.launch: a median **%.2f×** the straight-line lower bound at 1× real '
-                'time (%d seeds' % (one['summary']['ratio_median'], one['seeds']))
+                'time (%s' % (one['summary']['ratio_median'], _seeds(one['seeds'])))
         if zero and zero.get('summary'):
-            text += '), %.2f× at `real_time_factor:=0` (%d seeds' % (zero['summary']['ratio_median'], zero['seeds'])
+            text += '), %.2f× at `real_time_factor:=0` (%s' % (zero['summary']['ratio_median'], _seeds(zero['seeds']))
         lines.append(text + ').')
     step = _fig(data, 'algorithm_step')
     big = step and _row(step, 'ring, 4 nearest', 10000)
