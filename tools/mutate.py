@@ -238,6 +238,14 @@ MUTANTS = [
            'stale = (now - self.last_cmd) > timeout',
            'stale = (now - self.last_cmd) > 10 * timeout',
            [T_KIN], 'a command keeps acting ten times longer than turtlesim\'s 1 s'),
+    mutant('sim_pacer_counts_twice', 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/world.py',
+           '                    t.base.command(cmd[0], cmd[1], cmd[2], self.step_count)\n',
+           '                    t.base.command(cmd[0], cmd[1], cmd[2], self.step_count)\n'
+           '                if self.pacer is not None and cmd is not None:\n'
+           '                    self.pacer.commanded(t, self.step_count - 1)\n',
+           ['src/headless_turtlesim/headless_turtlesim/test/unit/test_bases.py'],
+           'the paced simulator counts a command again, a step early, where it applies it (the old '
+           'rule: a 0.25 s stall when two ticks are four steps apart)'),
     # --- the bag replay -------------------------------------------------------------------------
     mutant('replay_skips_service_call', REPLAY,
            'for j in range(cur + 1, k + 1):',

@@ -312,3 +312,26 @@ def test_world_publishing_once_per_period_gives_the_same_poses_at_those_steps(ba
     assert len(due) == 97                        # 1 and the first step at or after each 50 ms
     for full, part in zip(every, grid):
         assert part == [full[s - 1 - (300 - len(full))] for s in due if s - 1 - (300 - len(full)) >= 0]
+
+
+def test_the_step_that_applies_a_command_does_not_count_it_again_earlier():
+    # A 20 Hz driver ticks at the /clock of step 25 (0.400 s) and next at step 29 (0.464 s):
+    # four steps apart. Its command came while the simulator was at step 25, after /clock 25
+    # and before that step's tick read its inputs (the callback's stamp: 25), so step 25's own
+    # tick applies it. The pacer must then let the simulator reach step 29; counting the
+    # command again at "the applying step minus one" (25 - 1 + 4 = 28) made it wait at 28 for
+    # a command that only the tick at 29 sends (a 0.25 s creep each time: 52 in 23 s wall).
+    from headless_turtlesim.pacing import Pacer
+    from headless_turtlesim.world import World
+    pacer = Pacer(0.05, DT, 1.0)
+    w = World(True, 0.0, [], FakeHandoff(), pacer=pacer, internals=FakeInternals())
+    t = FakeTurtle('turtle0')
+    w.turtles.append(t)
+    w.swarm.add(3.0, 4.0, 0.0, 0.0)
+    w.step_count, w.sim_now = 25, 25 * DT
+    t.cmd = (0.5, 0.0, 0.0, w.sim_now)
+    pacer.commanded(t, 25)                        # what Turtle._on_cmd does
+    w.tick(w.sim_now)                             # step 25's tick applies it
+    assert t.applied is t.cmd
+    assert [pacer.blockers(s) for s in (25, 26, 27, 28)] == [[], [], [], []]
+    assert pacer.blockers(29) == [t]              # no further than one period past the command
