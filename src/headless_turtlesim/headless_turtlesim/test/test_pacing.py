@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """rostest of ~pace (pacing.test): at real_time_factor 0 with ~pace 0.05 the simulator never
-takes more than 4 steps (0.064 s) on one command of a 20 Hz driver; past a driver that goes
+takes more than 5 steps (0.080 s) on one command of a 20 Hz driver (4 past the step it came at); past a driver that goes
 silent it creeps (a step per 0.25 s wall) until ~pace_timeout (3 s wall here), then runs free;
 it does not wait at all for one that disconnects."""
 import threading
@@ -96,10 +96,13 @@ class Pacing(unittest.TestCase):
         # a few come two in one step (the driver's Rate catching up) and the second replaces the first
         self.assertGreater(len(seen), 80, 'too few commands reached the simulator: %s' % sorted(seen))
         # each command is applied for the steps until the next one arrives: with pacing at most
-        # LEAD (4) steps, unless the driver was more than 0.25 s (wall) late, when the simulator
-        # creeps on a step at a time (a loaded machine); without pacing, as many steps as the
-        # simulator makes in the driver's 50 ms: tens
-        longer = sorted(c for c in seen.values() if c > LEAD)
+        # LEAD + 1 (5) steps (the simulator may go LEAD steps past the step at which a command
+        # came, and one that came before that step read its inputs acts from that step on: the
+        # pacer must let a driver whose next tick is 4 steps away reach it), unless the driver
+        # was more than 0.25 s (wall) late, when the simulator creeps on a step at a time (a
+        # loaded machine); without pacing, as many steps as the simulator makes in the
+        # driver's 50 ms: tens
+        longer = sorted(c for c in seen.values() if c > LEAD + 1)
         self.assertLessEqual(len(longer), 0.1 * len(seen), 'commands lasted %s steps: %s' % (longer, seen))
         rospy.loginfo('paced 20 Hz driver: %.1fx real time, steps per command %s' % (
             rtf, sorted(set(seen.values()))))
