@@ -7,7 +7,7 @@ import rospy
 from rosgraph_msgs.msg import Clock
 
 from headless_turtlesim.kinematics import DT
-from headless_turtlesim.pacing import publish_due, publish_every_ns
+from headless_turtlesim.pacing import STEP_NS, publish_due, publish_every_ns
 
 
 class StepLoop:
@@ -92,7 +92,7 @@ class StepLoop:
                 if self.stop.is_set():
                     break
             world.step_count += 1
-            ns = world.step_count * 16000000         # integer nanoseconds: no drift over hours
+            ns = world.step_count * STEP_NS          # integer nanoseconds: no drift over hours
             world.sim_now = ns * 1e-9
             now = rospy.Time(ns // 1000000000, ns % 1000000000)
             set_time(now)                            # our own time, without the /clock loopback
