@@ -20,7 +20,7 @@ PYSRC   := conftest.py $(shell find $(PKGDIRS) bench tools -name '*.py' -not -pa
 OUT     := $(WS)/out
 JOBS    ?= 2
 
-.PHONY: all deps build test test-fresh unit lint rostest mutate demo bench docs bags pictures picture clean
+.PHONY: all deps build test test-fresh test-hosts unit lint rostest mutate demo bench docs bags pictures picture clean
 all: build
 
 deps:
@@ -59,6 +59,13 @@ mutate: build
 # has but tools/install-deps.sh does not install fails here. Tests the committed HEAD.
 test-fresh:
 	tools/test-fresh.sh
+
+# The distributed mode across hosts (needs root): network namespaces as the lab computer and four,
+# then eight, robots, each with its own sshd; machines.launch starts every robot's nodes over ssh;
+# hosts.test checks the formation, where each node runs, a cut link, a bad link and a wrong
+# ROS_IP (tools/test_hosts.py; doc/hosts.md). Results in build/test_results/hosts. A few minutes.
+test-hosts: build
+	$(PY) tools/test_hosts.py
 
 demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)

@@ -35,7 +35,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # safety.py (200 runs of each scenario: about 12 minutes alone), one_process.py (about 17
 # minutes; the closed-loop steps below compare one process with separate ones),
 # distributed.py (live central and distributed runs seed by seed).
-BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py'}
+BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py'}   # hosts.py: root, namespaces
 
 
 def unplanned(steps):

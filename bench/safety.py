@@ -21,6 +21,11 @@ Scenarios (each from seeded random starts, run without a filter, with the centra
            --runs-large starts
 It writes a markdown table (--out), a picture of one swap8 crossing with and without the filter
 (--picture), and the cost per QP of cvxopt and scipy (SLSQP) on the same problems.
+--base turtlebot2|turtlebot3 runs every turtle on that base and localization model
+(headless_turtlesim.bases, as the simulator's base:=...: command latency, acceleration limits,
+the base's caps and timeout; late, noisy poses), the controllers and the filters with the
+profile's caps (config/base/<profile>.yaml, as the launch files load them), and adds each run
+without a filter on the ideal base, for the time to formation against ideal.
 --log FILE appends every finished run to FILE (one JSON line each) and skips the runs already in
 it, so an interrupted benchmark can be continued; --max-wall S stops starting runs after S seconds
 and writes the table of the runs done (the table says how many of each).
@@ -46,6 +51,7 @@ from formation_safety.decentralized import RobotTeam  # noqa: E402
 from formation_testbed.closed_loop import ARENA  # noqa: E402
 from formation_testbed import closed_loop  # noqa: E402
 from formation_testbed.placement import spawn_poses  # noqa: E402
+from headless_turtlesim import bases  # noqa: E402
 from headless_turtlesim.kinematics import CENTER  # noqa: E402
 
 CONFIG = os.path.join(ROOT, 'src', 'formation_bringup', 'config')
@@ -72,8 +78,14 @@ TITLES = {'series1': 'series 1 (square, then line)', 'series3': 'series 3 (line,
           'cross50': '50 turtles cross the centre'}
 
 
-def make_filter(kind, n):
-    return safety.SafetyFilter(ARENA) if kind == 'central' else RobotTeam(ARENA, n)
+def make_filter(kind, n, caps=None):
+    caps = caps or {}
+    return safety.SafetyFilter(ARENA, **caps) if kind == 'central' else RobotTeam(ARENA, n, **caps)
+
+
+def profile_caps(base):
+    """The controller's and the filter's caps for a base profile (config/base/<base>.yaml)."""
+    return load(os.path.join('base', '%s.yaml' % base)) or {}
 
 
 def scenario(name, seed):
@@ -104,14 +116,19 @@ def scenario(name, seed):
 
 
 def one(job):
-    """(scenario, seed, {'off': ..., 'central': ..., 'robot': ...}) of one start."""
-    name, seed, filters = job
+    """(scenario, seed, {'off': ..., 'central': ..., 'robot': ...[, 'ideal': ...]}) of one start."""
+    name, seed, filters = job[:3]
+    base = job[3] if len(job) > 3 else 'ideal'
     start, a, steps = scenario(name, seed)
     keys = ('reached', 'time', 'closest', 'wall', 'blocked', 'stopped', 'qps')
-    out = {'off': {k: v for k, v in closed_loop.run(start, a, steps).items() if k in keys}}
+    caps = profile_caps(base)
+    model = dict(base=base, seed=seed, control=caps)
+    out = {'off': {k: v for k, v in closed_loop.run(start, a, steps, **model).items() if k in keys}}
+    if base != 'ideal':
+        out['ideal'] = {k: v for k, v in closed_loop.run(start, a, steps).items() if k in keys}
     for kind in filters:
         t = time.perf_counter()
-        r = closed_loop.run(start, a, steps, safety=make_filter(kind, len(start)))
+        r = closed_loop.run(start, a, steps, safety=make_filter(kind, len(start), caps), **model)
         out[kind] = dict({k: r[k] for k in keys}, cpu=time.perf_counter() - t)
     return name, seed, out
 
@@ -132,7 +149,7 @@ def table(results, names, distance):
     row('without a filter: closest approach, min / median (m)', lambda rs: fmt([r[2]['off']['closest'] for r in rs]))
     row('without: runs closer than %.2f m' % distance, lambda rs: '%d' % sum(r[2]['off']['closest'] < distance for r in rs))
     row('without: time to formation, median (s simulated)', lambda rs: '%.1f' % np.median([r[2]['off']['time'] for r in rs]))
-    for kind in FILTERS:
+    for kind in [k for k in FILTERS if any(k in r[2] for r in results)]:   # the filters run
         def has(rs, kind=kind):
             return [r for r in rs if kind in r[2]]
 
@@ -150,6 +167,12 @@ def table(results, names, distance):
         row('%s: not reached (120 s a step)' % label, lambda rs, kind=kind: '**%d** (without: %d)' % (
             sum(not r[2][kind]['reached'] for r in has(rs)), sum(not r[2]['off']['reached'] for r in has(rs))))
         row('%s: time to formation over the unfiltered, median / worst' % label, ratio)
+        if any('ideal' in r[2] for r in results):
+            def over_ideal(rs, kind=kind):
+                q = [r[2][kind]['time'] / r[2]['ideal']['time'] for r in has(rs)
+                     if 'ideal' in r[2] and r[2]['ideal']['reached'] and r[2][kind]['reached']]
+                return '**%.2f** / %.2f' % (np.median(q), max(q)) if q else '-'
+            row('%s: time to formation over the ideal base\'s unfiltered, median / worst' % label, over_ideal)
         row('%s: wall time of one run, median (s)' % label, lambda rs, kind=kind: '%.1f' % np.median(
             [r[2][kind]['cpu'] for r in has(rs)] or [math.nan]))
     return '\n'.join(rows) + '\n'
@@ -265,6 +288,9 @@ def main():
     ap.add_argument('--scenarios', default=','.join(SCENARIOS))
     ap.add_argument('--filters', default=','.join(FILTERS))
     ap.add_argument('--qp-only', action='store_true', help="print the per-robot QP's cost, exact against cvxopt, and exit")
+    ap.add_argument('--base', default='ideal', choices=('ideal', 'turtlebot2', 'turtlebot3'),
+                    help='the base and localization model of every turtle (headless_turtlesim.bases)')
+    ap.add_argument('--no-extras', action='store_true', help='the table only: no QP costs, no picture')
     args = ap.parse_args()
     if args.qp_only:
         print(robot_qp_lines())
@@ -277,10 +303,11 @@ def main():
         with open(args.log) as f:
             results = [tuple(json.loads(line)) for line in f if line.strip()]
         results = [r for r in results if isinstance(r[2], dict) and 'off' in r[2] and r[0] in names
-                   and r[1] < (args.runs_large if r[0] in LARGE else args.runs)]
+                   and r[1] < (args.runs_large if r[0] in LARGE else args.runs)
+                   and (len(r) > 3 and r[3] == args.base or len(r) == 3 and args.base == 'ideal')]
     have = {(r[0], r[1]) for r in results}
     # seed by seed, so that a run stopped early has about as many of each scenario
-    jobs = [(n, s, filters) for s in range(max(args.runs, args.runs_large)) for n in names
+    jobs = [(n, s, filters, args.base) for s in range(max(args.runs, args.runs_large)) for n in names
             if s < (args.runs_large if n in LARGE else args.runs) and (n, s) not in have]
     t0 = time.monotonic()
     started, load0 = time.strftime('%Y-%m-%d %H:%M %Z'), os.getloadavg()[0]
@@ -289,7 +316,7 @@ def main():
         for k, r in enumerate(pool.imap(one, jobs)):
             results.append(r)
             if log:
-                log.write(json.dumps(r) + '\n')
+                log.write(json.dumps(list(r) + [args.base]) + '\n')
                 log.flush()
             if (k + 1) % 10 == 0:
                 sys.stderr.write('%d/%d runs, %.0f s\n' % (k + 1, len(jobs), time.monotonic() - t0))
@@ -298,17 +325,25 @@ def main():
                 pool.terminate()
                 break
     results.sort(key=lambda r: (r[0], r[1]))
-    md = ['# Safety filters: central and per robot, from the same random starts, and none', '',
+    results = [r[:3] for r in results]
+    on = '' if args.base == 'ideal' else ' on %s bases' % args.base
+    kinds = ' and '.join({'central': 'central', 'robot': 'per robot'}[k] for k in FILTERS if k in filters)
+    md = ['# Safety filters: %s, from the same random starts, and none%s' % (kinds, on), '',
           'Produced on %s (%d cores, load average %.1f at the start) by `/usr/bin/python3 bench/safety.py %s` '
           '(the ROS-free model of the loop, formation_testbed.closed_loop; filter defaults of '
           'formation_safety.defaults; each row from the runs done, the starts row says how many).'
-          % (started, os.cpu_count(), load0, ' '.join(sys.argv[1:])), '',
-          table(results, names, distance)]
-    cost = qp_cost()
-    md += ['QP cost on the %d QPs of one swap8 run (16 variables, median %d constraints), ms per QP, median / worst:'
-           % (cost['cvxopt'][2], cost['cvxopt'][3]), '']
-    md += ['- %s: %.2f / %.2f' % (name, c[0], c[1]) for name, c in sorted(cost.items())]
-    md += ['', robot_qp_lines()]
+          % (started, os.cpu_count(), load0, ' '.join(sys.argv[1:])), '']
+    if args.base != 'ideal':
+        md += ['Every turtle on the `%s` model (headless_turtlesim.bases: %s); controllers and filters with '
+               'the profile\'s caps %s.' % (args.base, ', '.join('%s %g' % kv for kv in sorted(
+                   bases.resolve(args.base).items()) if kv[0] != 'holonomic'), profile_caps(args.base)), '']
+    md += [table(results, names, distance)]
+    if not args.no_extras:
+        cost = qp_cost()
+        md += ['QP cost on the %d QPs of one swap8 run (16 variables, median %d constraints), ms per QP, median / worst:'
+               % (cost['cvxopt'][2], cost['cvxopt'][3]), '']
+        md += ['- %s: %.2f / %.2f' % (name, c[0], c[1]) for name, c in sorted(cost.items())]
+        md += ['', robot_qp_lines()]
     bad = ['%s seed %d (%s)' % (r[0], r[1], kind) for r in results for kind in filters if kind in r[2]
            and (r[2][kind]['closest'] < distance or r[2][kind]['blocked'] or not r[2][kind]['reached'])]
     md += ['', 'Runs that missed an aim with a filter: %s' % (', '.join(bad) or 'none')]
@@ -319,7 +354,8 @@ def main():
                                                           ' (continued from %s)' % args.log if have else ''), '']
     with open(args.out, 'w') as f:
         f.write('\n'.join(md))
-    picture(args.picture, 0, distance)
+    if not args.no_extras:
+        picture(args.picture, 0, distance)
     print('\n'.join(md))
 
 

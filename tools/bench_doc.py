@@ -31,6 +31,8 @@ BY_HAND_FIGURES = {
     'one_process.py': ('../bench/one_process.json', 'the robot side as one process against separate ones'),
     'close_starts.py': ('measurements.md#safety-filter-from-close-starts',
                         'the safety filter from starts with a pair already close'),
+    'hosts.py': ('../bench/hosts.md', 'the team on its own hosts (network namespaces) against one host, and '
+                 'what a fault costs (root)'),
 }
 
 

@@ -18,12 +18,17 @@ PKGS=(
   python3-tf2-ros python3-tf2-msgs python3-visualization-msgs
   # rviz:=true, and make picture (rviz under Xvfb, a screenshot through python3-pil's XCB grab)
   rviz xvfb
+  # localization:= and base_cmd_vel:= (a lab's motion capture and bases): topic_tools relay
+  topic-tools
   # third-party Python
   python3-numpy python3-yaml python3-pil python3-matplotlib python3-scipy python3-cvxopt
   # tests
   python3-pytest python3-hypothesis python3-pyflakes
   # the C++ (roscpp) client's rostest: catkin's add_rostest_gtest
   libgtest-dev
+  # machines.launch (roslaunch's ssh is paramiko, only recommended by python3-roslaunch) and
+  # make test-hosts (network namespaces, a bad link without offloads, an sshd per host)
+  python3-paramiko openssh-client openssh-server iproute2 ethtool
 )
 if [ "${1:-}" = --list ]; then printf '%s\n' "${PKGS[@]}"; exit 0; fi
 missing=()

@@ -176,6 +176,16 @@ MUTANTS = [
            'if pose_age > self.pose_timeout:',
            'if pose_age > 10 * self.pose_timeout:',
            [T_DEC], 'a robot whose own pose is stale keeps driving'),
+    mutant('cen_pose_ages_ignored', CEN,
+           '        pairs, hp = self.pair_barriers(points, ages)\n',
+           '        pairs, hp = self.pair_barriers(points)\n',
+           [T_SAFE], 'the central filter takes late poses for current ones (a loaded machine: 0.378 m '
+           'against 0.5 m in a bare root\'s make test)'),
+    mutant('cen_node_arrival_as_pose_time', 'src/formation_safety/src/formation_safety/safety_filter.py',
+           '            self.pose_t[i] = stamp if 0.0 < stamp <= now else now\n',
+           '            self.pose_t[i] = now\n',
+           ['rostest:formation_bringup late_pose.test'],
+           'the central filter node dates a pose by its arrival: a pose that comes late looks fresh'),
     # (Dropping u_want[~active] = 0 was equivalent: the QP holds inactive robots at fixed_u = 0
     # and u_nom[~active] = 0 anyway; only the count of QPs changed.)
     mutant('cen_overrides_inactive', CEN,
@@ -246,6 +256,51 @@ MUTANTS = [
            ['src/headless_turtlesim/headless_turtlesim/test/unit/test_bases.py'],
            'the paced simulator counts a command again, a step early, where it applies it (the old '
            'rule: a 0.25 s stall when two ticks are four steps apart)'),
+    mutant('conf_formation_fit_unchecked', CONF,
+           '    if np.any((w <= room_w + 1e-9) & (h <= room_h + 1e-9)):\n',
+           '    if True:\n',
+           [T_CONF], 'a formation larger than the arena is accepted: goals clamped to the walls for ever'),
+    # --- the pause (~set_paused) -------------------------------------------------------------------
+    mutant('pause_node_ignored', 'src/formation_stabilization/src/formation_stabilization/node.py',
+           '                if self.hold.paused:\n',
+           '                if False:\n',
+           ['rostest:formation_bringup pause.test'],
+           'the formation node answers set_paused but its goals go on: the turtles keep driving'),
+    mutant('pause_agent_moves_hold', 'src/formation_stabilization/src/formation_stabilization/pause.py',
+           '        if self.at is None:\n            self.at = {',
+           '        if True:\n            self.at = {',
+           ['src/formation_stabilization/test/unit/test_distributed.py'],
+           'a second pause request takes new holds: a robot creeps on by each request'),
+    # --- a lab's topics (localization:=, base_cmd_vel:=) --------------------------------------------
+    mutant('lab_filter_not_on_base_topic', 'src/formation_bringup/launch/agent.launch',
+           '      <remap from="team_poses" to="/team_poses"/>\n      <remap from="cmd_vel" to="$(arg base_cmd_vel)"/>\n',
+           '      <remap from="team_poses" to="/team_poses"/>\n',
+           ['src/formation_bringup/test/unit/test_lab_topics.py'],
+           'base_cmd_vel:= is not the robot filter\'s output: a TurtleBot 2 never hears a command'),
+    # --- the emergency stop ------------------------------------------------------------------------
+    mutant('estop_filter_ignores_stop', 'src/formation_safety/src/formation_safety/robot_filter_node.py',
+           "        if self.estop.active:          # the lab's emergency stop: zero until released\n",
+           "        if False:\n",
+           ['rostest:formation_bringup estop.test safety:=robot'],
+           'a robot\'s own filter (its last layer before the base) ignores the emergency stop: a controller '
+           'that still asks for motion drives it'),
+    mutant('estop_no_trip_on_silence', 'src/formation_safety/src/formation_safety/estop.py',
+           "        if not silent or not self.armed:\n",
+           "        if True:\n",
+           ['src/formation_safety/test/unit/test_estop.py'],
+           'the emergency stop never trips by itself: a robot nobody sees any more drives on'),
+    # --- across machines (make test-hosts runs them for real; these are the launch and the check) ---
+    mutant('hosts_machine_not_default', 'src/formation_bringup/src/formation_bringup/hosts.py',
+           "        attrs.append(('default', 'true'))\n",
+           "        attrs.append(('default', 'false'))\n",
+           ['src/formation_bringup/test/unit/test_machines_launch.py'],
+           'the robots\' <machine> is not the default in its group: every robot\'s nodes run on the lab computer'),
+    mutant('address_check_any_address', 'src/formation_bringup/src/formation_bringup/address_check.py',
+           '            s.bind((address, 0))\n',
+           '            pass\n',
+           ['src/formation_bringup/test/unit/test_address_check.py'],
+           'the env-loader does not check that ROS_IP is this host\'s: a robot with a wrong one starts, '
+           'and no data flows'),
     # --- the bag replay -------------------------------------------------------------------------
     mutant('replay_skips_service_call', REPLAY,
            'for j in range(cur + 1, k + 1):',

@@ -9,7 +9,8 @@
 # here. Whatever happens, everything mounted is unmounted and the root is removed (KEEP=1
 # keeps it for a look, unmounted). Needs root (mount, chroot) and the network to Debian's mirror.
 #   FRESH_ROOT=/path   where to build the root (default: a new directory under /tmp)
-#   FRESH_TARGET=...   the make target to run inside (default: test)
+#   FRESH_TARGET=...   the make targets to run inside (default: test test-hosts: the distributed
+#                      mode across network namespaces, which mounts under the root's /run/netns)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "$(id -u)" != 0 ]; then
@@ -25,15 +26,22 @@ if ! command -v mmdebstrap >/dev/null; then
 fi
 
 ROOT=${FRESH_ROOT:-$(mktemp -d /tmp/test-fresh.XXXXXX)}
-TARGET=${FRESH_TARGET:-test}
+TARGET=${FRESH_TARGET:-test test-hosts}
 MOUNTS=()
 cleanup() {
   local rc=$? m i
-  for ((i = ${#MOUNTS[@]} - 1; i >= 0; i--)); do
-    m=${MOUNTS[i]}
+  # first everything mounted under the root, deepest first: ours, and what the run mounted itself
+  # (ip netns: /run/netns, and a namespace a killed run left)
+  for m in $(awk -v r="$ROOT/" 'index($2, r) == 1 {print $2}' /proc/self/mounts | sort -r); do
     umount "$m" 2>/dev/null || umount -l "$m" || echo "test-fresh: could not unmount $m" >&2
   done
-  if grep -q " $ROOT/" /proc/self/mounts; then
+  # then the root itself (bound onto itself, so that it is a mount point for ip netns)
+  for ((i = ${#MOUNTS[@]} - 1; i >= 0; i--)); do
+    m=${MOUNTS[i]}
+    mountpoint -q "$m" || continue
+    umount "$m" 2>/dev/null || umount -l "$m" || echo "test-fresh: could not unmount $m" >&2
+  done
+  if grep -q " $ROOT[/ ]" /proc/self/mounts; then
     echo "test-fresh: $ROOT still has mounts; not removing it" >&2
   elif [ "${KEEP:-0}" = 1 ]; then
     echo "test-fresh: root kept at $ROOT"
@@ -60,6 +68,9 @@ mnt() {  # mnt TARGET ARGS...: mount, and remember it for the cleanup
   mount "$@" "$target"
   MOUNTS+=("$target")
 }
+# the root a mount point of its own: `ip netns exec` (make test-hosts) makes / a slave mount,
+# which fails on a directory that is not one ("mount --make-rslave /" failed: Invalid argument)
+mnt "$ROOT" --bind "$ROOT"
 mnt "$ROOT/proc" -t proc proc
 mnt "$ROOT/dev" --bind /dev
 mnt "$ROOT/dev/pts" --bind /dev/pts

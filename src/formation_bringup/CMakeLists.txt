@@ -7,7 +7,7 @@ catkin_python_setup()
 
 catkin_package()
 
-catkin_install_python(PROGRAMS nodes/launch_agents nodes/robot_nodes
+catkin_install_python(PROGRAMS nodes/launch_agents nodes/launch_machines nodes/robot_nodes
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # the env-loader of machines.launch (an install space: env_loader:=<prefix>/lib/formation_bringup/robot_env.sh)
@@ -50,7 +50,7 @@ if(CATKIN_ENABLE_TESTING)
   # distributed formation agents, and with every robot's nodes (the filter too) in one process.
   foreach(mode "" "distributed:=true" "one_process:=true")
     add_rostest(test/safety.test ARGS case:=swap2 ${mode})
-    add_rostest(test/safety_series1.test ARGS seed:=24 ${mode})
+    add_rostest(test/safety_series.test ARGS seed:=24 ${mode})
   endforeach()
   add_rostest(test/safety.test ARGS case:=swap8)
   add_rostest(test/safety.test ARGS case:=swap8 one_process:=true)
@@ -61,6 +61,25 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/safety.test ARGS case:=swap8 safety:=central)
   # a robot whose own filter is killed stops by its base's command timeout
   add_rostest(test/filter_kill.test)
+  add_rostest(test/late_pose.test)   # the central filter dates poses by their stamps
+  add_rostest(test/pause.test)
+  add_rostest(test/pause.test ARGS distributed:=true)
+  # the emergency stop, asked for and tripped by a silent localization, at every safety layer
+  foreach(mode robot false central)
+    add_rostest(test/estop.test ARGS safety:=${mode})
+  endforeach()
+  # series 1 from the close start with a TurtleBot 2's and a Burger's base (caps, acceleration,
+  # latency, timeout, late noisy poses): the safety distance kept, the series passed
+  # and series 2 (a turtle driven away: it coasts to rest before it counts as parked) and
+  # series 3 on both bases
+  foreach(base turtlebot2 turtlebot3)
+    add_rostest(test/safety_series.test ARGS seed:=24 base:=${base})
+    add_rostest(test/safety_series.test ARGS series:=2 seed:=1 base:=${base})
+    add_rostest(test/safety_series.test ARGS series:=3 seed:=1 base:=${base})
+  endforeach()
+  # sim:=none: the test plays the robots (poses, bases); a silent localization stops them all
+  add_rostest(test/sim_none.test)
+  add_rostest(test/sim_none.test ARGS lab:=true)   # a motion capture's PoseStamped and a Kobuki's velocity topic
   # every robot's nodes frozen 3 wall s at real_time_factor 0: the paced simulator waits for them
   add_rostest(test/frozen_robots.test)
 endif()

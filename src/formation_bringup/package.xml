@@ -20,10 +20,14 @@
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- machines.launch: roslaunch's ssh (only recommended by roslaunch's Debian package) -->
+  <exec_depend>python3-paramiko</exec_depend>
+  <exec_depend>openssh-client</exec_depend>
   <exec_depend>formation_msgs</exec_depend>
   <exec_depend>formation_common</exec_depend>
   <exec_depend>formation_stabilization</exec_depend>
   <exec_depend>formation_safety</exec_depend>
+  <exec_depend>topic_tools</exec_depend>
   <exec_depend>pose_conv</exec_depend>
   <exec_depend>first_turn_then_move</exec_depend>
   <!-- the simulated system (sim:=headless, the default): the simulator and its testbed -->
@@ -41,4 +45,8 @@
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <!-- make test-hosts: network namespaces, veths without offloads, an sshd per host -->
+  <test_depend>iproute2</test_depend>
+  <test_depend>ethtool</test_depend>
+  <test_depend>openssh-server</test_depend>
 </package>

@@ -17,6 +17,7 @@
   <exec_depend>rospy</exec_depend>            <!-- tick, status -->
   <exec_depend>formation_msgs</exec_depend>   <!-- status: FormationStatus, ScenarioEvent -->
   <exec_depend>rosgraph</exec_depend>         <!-- processes: waiting for a launch's master -->
+  <exec_depend>std_msgs</exec_depend>         <!-- estop: the latched /emergency_stop -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -7,7 +7,7 @@ catkin_python_setup()
 
 catkin_package()
 
-catkin_install_python(PROGRAMS nodes/safety_filter nodes/robot_safety_filter nodes/team_poses
+catkin_install_python(PROGRAMS nodes/safety_filter nodes/robot_safety_filter nodes/team_poses nodes/emergency_stop
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The unit tests (test/unit, pytest) run from the workspace's `make unit`; the filter's rostests

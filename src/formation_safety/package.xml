@@ -15,6 +15,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>   <!-- emergency_stop: /set_emergency_stop -->
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>formation_msgs</exec_depend>     <!-- TeamPoses -->
   <exec_depend>formation_common</exec_depend>   <!-- parameter checks, the tick, quaternion -> yaw, the agents -->

@@ -18,6 +18,7 @@
   <exec_depend>rosgraph</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>formation_msgs</exec_depend>
   <exec_depend>formation_common</exec_depend>   <!-- parameter checks, the tick, quaternion -> yaw -->

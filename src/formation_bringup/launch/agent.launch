@@ -31,11 +31,24 @@
   <arg name="one_process" default="false"/>
   <arg name="workspace"/>   <!-- the arena [xmin, ymin, xmax, ymax], m (launch_agents: the config's) -->
   <arg name="base" default="ideal"/>   <!-- ideal | turtlebot2 | turtlebot3: the controller's and the filter's caps (config/base/) -->
+  <!-- a lab's robots: the localization's geometry_msgs/PoseStamped topic (motion capture:
+       /vrpn_client_node/turtle0/pose; launch_agents replaces {agent} with the agent's name),
+       relayed to robot_pose (topic_tools relay) in place of pose_conv; empty: pose_conv turns
+       the simulator's turtlesim-like pose into robot_pose. Its frame must be the nodes'
+       frame_id (world) -->
+  <arg name="localization" default=""/>
+  <!-- the base's velocity topic, relative to the agent's namespace (a TurtleBot 2:
+       mobile_base/commands/velocity): the last layer's output (this robot's own filter, or its
+       controller without one; with safety:=central a relay from cmd_vel) -->
+  <arg name="base_cmd_vel" default="cmd_vel"/>
   <arg name="separate" value="$(eval not one_process)"/>
+  <arg name="robot_pose_out" value="$(eval 'robot_pose_sent' if lossy else 'robot_pose')"/>   <!-- where the localization goes -->
   <group ns="$(arg agent)">
-    <node if="$(arg separate)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+    <node if="$(eval separate and localization == '')" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
       <remap if="$(arg lossy)" from="robot_pose" to="robot_pose_sent"/>
     </node>
+    <node if="$(eval localization != '')" pkg="topic_tools" type="relay" name="localization_relay"
+          args="$(arg localization) $(arg robot_pose_out)" respawn="$(arg respawn)"/>
     <node if="$(arg lossy)" pkg="formation_testbed" type="lossy_relay" name="lossy_relay"
           respawn="$(arg respawn)">
       <remap from="in" to="robot_pose_sent"/>
@@ -47,11 +60,15 @@
     <node if="$(arg separate)" pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
           respawn="$(arg respawn)">
       <remap if="$(arg any_safety)" from="cmd_vel" to="cmd_vel_wanted"/>
+      <remap unless="$(arg any_safety)" from="cmd_vel" to="$(arg base_cmd_vel)"/>
     </node>
     <node if="$(eval arg('robot_safety') and not arg('one_process'))" pkg="formation_safety"
           type="robot_safety_filter" name="safety_filter" respawn="$(arg respawn)">
       <remap from="team_poses" to="/team_poses"/>
+      <remap from="cmd_vel" to="$(arg base_cmd_vel)"/>
     </node>
+    <node if="$(eval central_safety and base_cmd_vel != 'cmd_vel')" pkg="topic_tools" type="relay"
+          name="base_relay" args="cmd_vel $(arg base_cmd_vel)" respawn="$(arg respawn)"/>
     <!-- the robot's filter's parameters, read by the node above or, one_process:=true, by robot_nodes -->
     <group if="$(arg robot_safety)" ns="safety_filter">
       <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
@@ -61,6 +78,7 @@
     <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_agent" name="formation_agent"
           respawn="$(arg respawn)">
       <remap from="active_formation" to="$(arg coordinator)/active_formation"/>
+      <remap from="paused" to="$(arg coordinator)/paused"/>
       <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
       <rosparam subst_value="true">$(arg agent_params)</rosparam>
       <param name="jitter" value="$(arg jitter)"/>

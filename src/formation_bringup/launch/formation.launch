@@ -9,7 +9,7 @@
   <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
   <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
   <arg name="bag" default="$(env HOME)/.ros/$(arg formation).bag" doc="where record writes"/>
-  <arg name="sim" default="headless" doc="headless (owns /clock) or turtlesim (the real one, where installed; wall time)"/>      <!-- headless | turtlesim (the real one, where installed) -->
+  <arg name="sim" default="headless" doc="headless (owns /clock), turtlesim (the real one, where installed; wall time) or none (no simulator, no spawner: the robots' own localization on each pose and their bases on each cmd_vel; wall time)"/>      <!-- headless | turtlesim | none -->
   <arg name="snapshot_path" default="$(env HOME)/.ros/$(arg formation).png" doc="where the simulator snapshot service writes its PNG"/>
   <arg name="respawn" default="false" doc="roslaunch respawns the nodes that die, but not spawn_agents and the agents launcher (required) nor the recorder"/>
   <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>        <!-- drop and delay robot poses (lossy_relay) -->
@@ -26,9 +26,12 @@
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
+  <arg name="localization" default="" doc="sim:=none, a lab: each robot's localization, a geometry_msgs/PoseStamped topic with {agent} for the robot's name (motion capture: /vrpn_client_node/{agent}/pose), relayed to robot_pose in place of pose_conv; empty: pose_conv turns the turtlesim-like pose into robot_pose"/>
+  <arg name="base_cmd_vel" default="cmd_vel" doc="each robot's base velocity topic, relative to its namespace (a TurtleBot 2: mobile_base/commands/velocity): the last layer's output"/>
   <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
   <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
+  <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -42,7 +45,7 @@
     <param name="snapshot_path" value="$(arg snapshot_path)"/>
     <!-- keep pace with the drivers: no step more than one control period (the controllers' and
          the safety filter's 20 Hz) past any driven turtle's last cmd_vel -->
-    <param name="pace" value="0.05"/>
+    <param name="pace" value="$(arg pace)"/>
     <!-- /clock and the poses once per control period, not every 16 ms step: every driver's
          period is a multiple of 50 ms, so each still ticks at the step it would with /clock
          every step, for a third of the messages (doc/pacing.md) -->
@@ -87,13 +90,21 @@
     <rosparam if="$(eval arg('base') != 'ideal')" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>   <!-- the base's caps -->
   </node>
 
+  <!-- the emergency stop, in every mode: /set_emergency_stop true holds every robot at its last
+       layer before the base (its filter, the central filter, or its controller), until false;
+       it also stops them all when a robot's robot_pose is silent for over pose_timeout s -->
+  <node pkg="formation_safety" type="emergency_stop" name="emergency_stop" output="screen"
+        respawn="$(arg respawn)" required="$(arg required)">
+    <param name="pose_timeout" value="1.0"/>
+  </node>
+
   <!-- safety:=robot with a simulator that has no team_poses of its own (sim:=turtlesim): every
        robot_pose gathered into one message -->
   <node if="$(eval arg('robot_safety') and arg('sim') != 'headless')" pkg="formation_safety"
         type="team_poses" name="team_poses" output="screen" respawn="$(arg respawn)"/>
 
   <!-- the agents come from the formation node's ~status -->
-  <node pkg="formation_testbed" type="spawn_agents" name="spawn_agents" output="screen" required="true">
+  <node unless="$(eval arg('sim') == 'none')" pkg="formation_testbed" type="spawn_agents" name="spawn_agents" output="screen" required="true">
     <param name="seed" value="$(arg seed)"/>
     <!-- restarts to watch for only when roslaunch respawns: otherwise a simulator that dies ends
          the launch, and watching costs every agent's robot_pose at full rate -->
@@ -102,7 +113,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) base:=$(arg base) workspace:='$(arg workspace)'"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
 
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"

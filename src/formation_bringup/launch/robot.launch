@@ -28,7 +28,17 @@
   <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>
   <arg name="safety_distance" default="0.5"/>
   <arg name="base" default="ideal"/>   <!-- ideal | turtlebot2 | turtlebot3: the controller's and the filter's caps follow the robot's base (config/base/) -->
-  <node if="$(arg pose_conv)" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
+  <!-- the localization's geometry_msgs/PoseStamped topic (motion capture:
+       /vrpn_client_node/turtle0/pose; {agent} is replaced by the agent arg), relayed to
+       robot_pose (topic_tools relay) in place of pose_conv; empty: pose_conv (or, pose_conv:=false,
+       whatever publishes robot_pose itself). Its frame must be frame_id -->
+  <arg name="localization" default=""/>
+  <!-- the base's velocity topic, relative to the robot's namespace (a TurtleBot 2:
+       mobile_base/commands/velocity): the last layer's output (the robot's own filter, or the
+       controller without one; with safety:=central a relay from cmd_vel) -->
+  <arg name="base_cmd_vel" default="cmd_vel"/>
+  <arg name="localization_topic" value="$(eval localization.replace('{agent}', agent))"/>
+  <node if="$(eval pose_conv and localization == '')" pkg="pose_conv" type="pose_conv_node" name="pose_conv" respawn="$(arg respawn)">
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
   <node pkg="first_turn_then_move" type="first_turn_then_move_node" name="first_turn_then_move"
@@ -38,10 +48,16 @@
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <rosparam if="$(eval arg('base') != 'ideal')" command="load" file="$(find formation_bringup)/config/base/$(arg base).yaml"/>
     <remap if="$(arg any_safety)" from="cmd_vel" to="cmd_vel_wanted"/>
+    <remap unless="$(arg any_safety)" from="cmd_vel" to="$(arg base_cmd_vel)"/>
   </node>
+  <node if="$(eval localization != '')" pkg="topic_tools" type="relay" name="localization_relay"
+        args="$(arg localization_topic) robot_pose" respawn="$(arg respawn)"/>
+  <node if="$(eval central_safety and base_cmd_vel != 'cmd_vel')" pkg="topic_tools" type="relay"
+        name="base_relay" args="cmd_vel $(arg base_cmd_vel)" respawn="$(arg respawn)"/>
   <node if="$(arg robot_safety)" pkg="formation_safety" type="robot_safety_filter"
         name="safety_filter" respawn="$(arg respawn)">
     <remap from="team_poses" to="/team_poses"/>
+    <remap from="cmd_vel" to="$(arg base_cmd_vel)"/>
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <param name="safety_distance" value="$(arg safety_distance)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
@@ -49,6 +65,7 @@
   </node>
   <node pkg="formation_stabilization" type="formation_agent" name="formation_agent" respawn="$(arg respawn)">
     <remap from="active_formation" to="$(arg coordinator)/active_formation"/>
+    <remap from="paused" to="$(arg coordinator)/paused"/>
     <param if="$(eval arg('agent') != '')" name="agent" value="$(arg agent)"/>
     <rosparam subst_value="true">neighbours: $(arg neighbours)</rosparam>
     <param name="h" value="$(arg h)"/>

@@ -11,11 +11,16 @@
   <arg name="robot_safety" value="$(eval str(arg('safety')).lower() in ('true', '1', 'robot'))"/>
   <arg name="central_safety" value="$(eval str(arg('safety')).lower() == 'central')"/>
   <arg name="any_safety" value="$(eval str(arg('safety')).lower() not in ('false', '0'))"/>
+  <arg name="localization" default=""/>   <!-- as agent.launch's: set, no pose_conv is hosted (agent.launch relays the localization to robot_pose) -->
+  <arg name="base_cmd_vel" default="cmd_vel"/>   <!-- as agent.launch's: the bases' velocity topic -->
   <arg name="tick" default=""/>   <!-- shared | per_agent (formation_bringup.robot_nodes); empty: leave ~tick as it is (shared) -->
   <node pkg="formation_bringup" type="robot_nodes" name="robot_nodes" respawn="$(arg respawn)">
     <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
     <rosparam if="$(arg lossy)" param="pose_conv_remap">{robot_pose: robot_pose_sent}</rosparam>
     <rosparam if="$(arg any_safety)" param="first_turn_then_move_remap">{cmd_vel: cmd_vel_wanted}</rosparam>
+    <rosparam if="$(eval not any_safety and base_cmd_vel != 'cmd_vel')" param="first_turn_then_move_remap" subst_value="true">{cmd_vel: $(arg base_cmd_vel)}</rosparam>
+    <param name="pose_conv" value="$(eval localization == '')"/>
+    <param name="base_cmd_vel" value="$(arg base_cmd_vel)"/>
     <param name="safety" value="$(arg safety_mode)"/>
     <param if="$(eval tick != '')" name="tick" value="$(arg tick)"/>
   </node>

@@ -22,8 +22,8 @@ from respawn_check import kill_and_await_respawn  # noqa: E402
 from formation_msgs.srv import SetRotation  # noqa: E402
 
 FS = '/formation_stabilization'
-# topics every agent subscribes to besides robot poses: the coordinator's formation, sim time
-COMMON = {FS + '/active_formation', '/clock'}
+# topics every agent subscribes to besides robot poses: the coordinator's formation and pause, sim time
+COMMON = {FS + '/active_formation', FS + '/paused', '/clock'}
 VICTIM = 'turtle2'      # senses turtle0 and turtle3
 
 

@@ -59,6 +59,29 @@ def kill_and_await_respawn(test, node, timeout):
     rospy.loginfo('%s respawned' % node)
 
 
+def release_emergency_stop(test, timeout=30.0):
+    """A killed pose_conv is a silent localization: the emergency stop trips (and stays) if the
+    respawn takes longer than its pose_timeout. Release it, as the operator would, once the
+    respawned node publishes again (a release is refused while a robot is silent)."""
+    from std_msgs.msg import Bool
+    from std_srvs.srv import SetBool
+    try:
+        stopped = rospy.wait_for_message('/emergency_stop', Bool, timeout=5.0).data
+    except rospy.ROSException:
+        stopped = False
+    if not stopped:
+        return
+    release = rospy.ServiceProxy('/set_emergency_stop', SetBool)
+    deadline = time.monotonic() + timeout
+    while True:
+        r = release(False)
+        if r.success:
+            rospy.loginfo('emergency stop released')
+            return
+        test.assertLess(time.monotonic(), deadline, 'the emergency stop could not be released: %s' % r.message)
+        time.sleep(0.5)
+
+
 class Poses:
     """Each agent's last pose from the simulator at the URI given to ``mark()`` (the one about
     to be killed) and its first from a simulator at another URI (the restarted one), turtlesim's
@@ -120,6 +143,7 @@ class Respawn(unittest.TestCase):
             if node == SIMULATOR:
                 self.assertEqual(poses.mark(rosgraph.Master('/respawn_check').lookupNode(node)), sorted(agents))
             kill_and_await_respawn(self, node, 30.0)
+            release_emergency_stop(self)
             if node == SIMULATOR:
                 self.check_restored(poses, agents)
             took, touched = wait_formation(self, 'square', 90.0)

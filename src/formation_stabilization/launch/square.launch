@@ -10,7 +10,7 @@
   <arg name="real_time_factor" default="1.0" doc="simulated time speed of the headless simulator (0: as fast as it can)"/>
   <arg name="record" default="false" doc="record every agent pose, robot_pose, goal, cmd_vel, the shape error and the scenario events"/>
   <arg name="bag" default="$(env HOME)/.ros/square.bag" doc="where record writes"/>
-  <arg name="sim" default="headless" doc="headless (owns /clock) or turtlesim (the real one, where installed; wall time)"/>
+  <arg name="sim" default="headless" doc="headless (owns /clock), turtlesim (the real one, where installed; wall time) or none (no simulator, no spawner: the robots' own localization on each pose and their bases on each cmd_vel; wall time)"/>
   <arg name="snapshot_path" default="$(env HOME)/.ros/square.png" doc="where the simulator snapshot service writes its PNG"/>
   <arg name="respawn" default="false" doc="roslaunch respawns the nodes that die, but not spawn_agents and the agents launcher (required) nor the recorder"/>
   <arg name="lossy" default="false" doc="put a lossy_relay in every agent robot_pose (drop and delay)"/>
@@ -23,9 +23,12 @@
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
+  <arg name="localization" default="" doc="sim:=none, a lab: each robot's localization, a geometry_msgs/PoseStamped topic with {agent} for the robot's name (motion capture: /vrpn_client_node/{agent}/pose), relayed to robot_pose in place of pose_conv; empty: pose_conv turns the turtlesim-like pose into robot_pose"/>
+  <arg name="base_cmd_vel" default="cmd_vel" doc="each robot's base velocity topic, relative to its namespace (a TurtleBot 2: mobile_base/commands/velocity): the last layer's output"/>
   <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
   <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
+  <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
   <include file="$(find formation_bringup)/launch/formation.launch" pass_all_args="true">
     <arg name="formation" value="square"/>
   </include>

@@ -93,4 +93,5 @@ CASES = [
     ('workspace non-finite', setter('workspace', [0.0, 0.0, NAN, 11.0]), '~workspace'),
     ('stale_timeout zero', setter('stale_timeout', 0.0), '~stale_timeout'),
     ('frame_id empty', setter('frame_id', ''), '~frame_id'),
+    ('formation larger than the arena', _line_rows([[0, 0], [10, 10], [20, 20], [30, 30]]), '~formations/line'),
 ]

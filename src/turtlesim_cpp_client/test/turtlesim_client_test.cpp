@@ -61,6 +61,12 @@ public:
     sub_ = nh.subscribe<Msg>(topic, 1000, &Log::onMessage, this);
   }
 
+  // The subscription goes first: the members are destroyed in reverse order, so without this the
+  // mutex and the condition variable went while the spinner thread could still be in onMessage
+  // (a segfault, exit -11, seen once in make test: a pose of turtle1 at the end of a test).
+  // shutdown() returns once no callback of it runs.
+  ~Log() { sub_.shutdown(); }
+
   // Waits (wall clock) until pred(messages) holds; false at the deadline.
   bool waitFor(const std::function<bool(const std::vector<Msg>&)>& pred, double seconds = kWall)
   {

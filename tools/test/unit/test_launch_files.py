@@ -57,7 +57,8 @@ def test_a_stale_wrapper_is_caught(tmp_path):
 def test_a_rostest_added_twice_names_its_tests_by_its_args():
     """A .test file that CMake adds more than once (with other ARGS) runs beside its twin under
     run_tests -j2: a fixed test-name makes both write one result file, and one of them then
-    "did not generate test results" (seen: markers.test, turtlesim_client.test)."""
+    "did not generate test results" (seen: markers.test, turtlesim_client.test, and estop.test,
+    added once in a foreach loop)."""
     import glob
     import re
     added = {}
@@ -65,9 +66,11 @@ def test_a_rostest_added_twice_names_its_tests_by_its_args():
         if '/build/' in cmake or '/devel/' in cmake:
             continue
         pkg = os.path.dirname(cmake)
-        for m in re.finditer(r'add_rostest(?:_gtest)?\(\s*(?:\w+\s+)?(test/[\w.${}]+\.test)', open(cmake).read()):
+        for m in re.finditer(r'add_rostest(?:_gtest)?\(\s*(?:\w+\s+)?(test/[\w.${}]+\.test)([^)]*)\)', open(cmake).read()):
             path = os.path.join(pkg, m.group(1).replace('${PROJECT_NAME}', os.path.basename(pkg)))
-            added[path] = added.get(path, 0) + 1
+            # ARGS with a loop variable (foreach(mode robot false central)): added once per value
+            looped = '${' in m.group(2).replace('${PROJECT_NAME}', '')
+            added[path] = added.get(path, 0) + (2 if looped else 1)
     twice = [p for p, k in added.items() if k > 1]
     assert len(twice) >= 5, twice     # e2e, robot_names, safety, live, markers, turtlesim_client
     for path in twice:

@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 
 import pytest
 
@@ -21,7 +22,11 @@ def test_every_mutant_applies_once_and_still_parses(m):
     with open(os.path.join(ROOT, m['file'])) as f:
         text = f.read()
     assert m['new'] != m['old']
-    ast.parse(text.replace(m['old'], m['new']))     # a syntax error would be "killed" by anything
+    mutated = text.replace(m['old'], m['new'])
+    if m['file'].endswith(('.launch', '.test', '.xml')):
+        ET.fromstring(mutated)                       # a launch file that roslaunch can still read
+    else:
+        ast.parse(mutated)     # a syntax error would be "killed" by anything
 
 
 def test_mutants_are_named_once_with_tests_that_exist():

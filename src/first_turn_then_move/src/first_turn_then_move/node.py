@@ -8,6 +8,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_srvs.srv import SetBool, SetBoolResponse
 
+from formation_common import estop
 from formation_common.geometry import quaternion_yaw
 from formation_common.tick import loop_publisher, run_ticks
 from first_turn_then_move.control import FirstTurnThenMove
@@ -47,6 +48,7 @@ class FirstTurnThenMoveNode(object):
         self.report = InputReport(timeout, LOG_PERIOD, STALE_GRACE)
         self._next_warn = {}
         self.pub = loop_publisher(names['cmd_vel'], Twist)
+        self.estop = estop.listener()   # the lab's emergency stop (latched /emergency_stop)
         self.subs = {GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
         if not local_pose:
             self.subs[POSE] = rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1)
@@ -141,6 +143,8 @@ class FirstTurnThenMoveNode(object):
         self.publish(v, w)
 
     def publish(self, v=0.0, w=0.0):
+        if self.estop.active:          # the lab's emergency stop: zero until released
+            v = w = 0.0
         cmd = Twist()
         cmd.linear.x, cmd.angular.z = v, w
         self.pub.publish(cmd)

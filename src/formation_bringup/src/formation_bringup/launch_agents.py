@@ -5,7 +5,7 @@ formation config (YAML), writes a launch file that includes ``agent.launch`` onc
 and replaces itself with ``roslaunch`` on it. roslaunch then owns those nodes: respawn, output
 and a clean stop on Ctrl-C (the parent roslaunch's SIGINT reaches this process).
 
-Usage (from a launch file): launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]
+Usage (from a launch file): launch_agents [--sim headless|turtlesim|none] CONFIG.yaml [name:=value ...]
 each name:=value is passed on to every agent.launch include (``workspace:=`` replaced by the
 config's own workspace when it has one);
 one_process:=true also includes robot_nodes.launch once: one process for every agent's
@@ -24,7 +24,7 @@ from xml.sax.saxutils import quoteattr
 from formation_common import params as checks
 from formation_stabilization import config, distributed
 
-SIMULATORS = ('headless', 'turtlesim')
+SIMULATORS = ('headless', 'turtlesim', 'none')   # none: the robots' own localization and bases
 SAFETY = ('robot', 'central', 'false', 'true', '1', '0')   # safety:= as the launch files read it
 
 
@@ -46,7 +46,9 @@ def _true(value):
 
 
 # the args of robot_nodes.launch that launch_agents passes on (the rest are agent.launch's only)
-ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety')
+ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel')
+# {agent} in an arg's value is replaced by the agent's name (localization:=/vrpn_client_node/{agent}/pose)
+AGENT_FIELD = '{agent}'
 
 
 def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, per_agent=None):
@@ -55,14 +57,15 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
     agent's own (its formation_agent's parameters, in distributed mode). With
     ``one_process:=true`` among the args it also includes ``robot_nodes_launch`` once, for all
     agents (the args of it that are among ``args`` passed on); agent.launch then starts no
-    pose_conv or controller of its own."""
+    pose_conv or controller of its own. ``{agent}`` in an arg's value becomes each agent's name
+    (AGENT_FIELD: one localization topic per robot from one pattern)."""
     args = list(args)
     lines = ['<launch>']
     for name in agents:
         lines.append('  <include file=%s>' % quoteattr(agent_launch))
         lines.append('    <arg name="agent" value=%s/>' % quoteattr(name))
         for k, v in list(args) + list((per_agent or {}).get(name, ())):
-            lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+            lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v).replace(AGENT_FIELD, name))))
         lines.append('  </include>')
     if _true(dict(args).get('one_process', 'false')):
         if robot_nodes_launch is None:
@@ -92,7 +95,7 @@ def main(argv=None):
             sys.exit(2)
         argv = argv[2:]
     if not argv:
-        sys.stderr.write('usage: launch_agents [--sim headless|turtlesim] CONFIG.yaml [name:=value ...]\n')
+        sys.stderr.write('usage: launch_agents [--sim headless|turtlesim|none] CONFIG.yaml [name:=value ...]\n')
         sys.exit(2)
     path, extra = argv[0], argv[1:]
     try:

@@ -38,6 +38,13 @@ Private parameters:
                                  else: none (default 'false'; 'central' is one node elsewhere)
     ~tick                        'shared' (default: one loop ticks every controller of a rate) or
                                  'per_agent' (one loop per controller, as separate nodes have)
+    ~pose_conv                   bool (true): host every agent's pose_conv; false: the
+                                 localization publishes robot_pose itself (agent.launch's
+                                 localization relay, localization:=TOPIC)
+    ~base_cmd_vel                str ('cmd_vel'): the base's velocity topic, relative to each
+                                 agent's namespace (a TurtleBot 2's mobile_base/commands/velocity):
+                                 what the agent's own filter publishes (without a filter, the
+                                 controllers' remap says it)
     ~intra_process               bool (true): each pose_conv hands its robot pose to its agent's
                                  controller directly, in this process (as nodelets in one manager
                                  pass messages: no serialisation, no loopback connection, no
@@ -92,6 +99,13 @@ def read_config():
     if checks.boolean(intra):
         problems.append('bad parameter ~intra_process: ' + checks.boolean(intra))
     safety = str(rospy.get_param('~safety', False))   # the launch files' 'false' is read as a bool
+    host_pc = rospy.get_param('~pose_conv', True)
+    if checks.boolean(host_pc):
+        problems.append('bad parameter ~pose_conv: ' + checks.boolean(host_pc))
+    base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
+    if not isinstance(base_cmd_vel, str) or not base_cmd_vel or base_cmd_vel.startswith('~') \
+            or any(c.isspace() for c in base_cmd_vel):
+        problems.append('bad parameter ~base_cmd_vel: a topic name, got %r' % (base_cmd_vel,))
     if problems:
         fatal(problems)
     per_agent, warnings = {}, []
@@ -114,10 +128,10 @@ def read_config():
         fatal(problems)
     for text in warnings:
         rospy.logwarn('robot_nodes: ' + text)
-    return agents, remaps, tick, intra, per_agent
+    return agents, remaps, tick, intra, per_agent, host_pc, base_cmd_vel
 
 
-def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams):
+def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd_vel'):
     """The agent's own safety filter with the separate node's names; None without one. ``teams``
     {frame: TeamCache}: one /team_poses subscription for every filter of the process."""
     if filt is None:
@@ -127,7 +141,8 @@ def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams):
     ns = robot_scope.agent_namespace(agent)
     return robot_filter_node.RobotFilterNode(
         agent, filt, opts['frame_id'], opts['blocked_after'],
-        topics=dict(robot_pose=pose_topic, team_poses='/team_poses', cmd_vel=ns + 'cmd_vel'),
+        topics=dict(robot_pose=pose_topic, team_poses='/team_poses',
+                    cmd_vel=cmd_vel if cmd_vel.startswith('/') else ns + cmd_vel),
         private=robot_scope.private_prefix(agent, SF), label='%s/%s' % (agent, SF), local_wanted=True,
         local_pose=local_pose, team=teams[opts['frame_id']])
 
@@ -135,36 +150,41 @@ def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams):
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
-    agents, remaps, tick, intra, per_agent = read_config()
+    agents, remaps, tick, intra, per_agent, host_pc, base_cmd_vel = read_config()
     broadcaster = None
     controllers, rates, direct, filters, teams = {}, {}, 0, 0, {}
     for agent in agents:
         (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace), filt = per_agent[agent]
-        if publish_tf and broadcaster is None:
+        if host_pc and publish_tf and broadcaster is None:
             broadcaster = tf2_ros.TransformBroadcaster()   # one /tf publisher for all
         pc_topics = robot_scope.topic_names(agent, PC, remaps[PC])
         topics = robot_scope.topic_names(agent, FTM, remaps[FTM])
-        local = intra and topics['robot_pose'] == pc_topics['robot_pose']
+        local = host_pc and intra and topics['robot_pose'] == pc_topics['robot_pose']
         guard = _robot_filter(agent, *(filt or (None, None)), pose_topic=topics['robot_pose'], local_pose=local,
-                              teams=teams)
+                              teams=teams, cmd_vel=base_cmd_vel)
         node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), ftm_frame, timeout, workspace,
                                      topics=topics,
                                      service=robot_scope.service_names(agent, FTM)['set_enabled'],
                                      label='%s/%s' % (agent, FTM), local_pose=local,
                                      on_command=guard.on_wanted if guard else None)
-        PoseConv(frame_id, child, publish_tf, pose_topic=pc_topics['pose'],
-                 robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
-                 label='%s/%s' % (agent, PC),
-                 local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
+        if host_pc:
+            PoseConv(frame_id, child, publish_tf, pose_topic=pc_topics['pose'],
+                     robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
+                     label='%s/%s' % (agent, PC),
+                     local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
         filters += guard is not None
         direct += local
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
     groups = robot_scope.tick_groups(rates, tick)
-    rospy.loginfo('robot_nodes: %d agents (%s), a pose_conv and a first_turn_then_move each; %d tick '
+    hosted = ('a pose_conv and a first_turn_then_move each' if host_pc else
+              'a first_turn_then_move each (robot_pose from the localization)')
+    if base_cmd_vel != 'cmd_vel':
+        hosted += ', the bases on %s' % base_cmd_vel
+    rospy.loginfo('robot_nodes: %d agents (%s), %s; %d tick '
                   'loop%s (%s)%s%s%s%s' % (
-                      len(agents), ', '.join(agents), len(groups), '' if len(groups) == 1 else 's',
+                      len(agents), ', '.join(agents), hosted, len(groups), '' if len(groups) == 1 else 's',
                       ', '.join(sorted('%g Hz' % r for r in {r for r, _ in groups})),
                       ', robot_pose handed over in-process for %d' % direct if direct else '',
                       ''.join(', %s remapped %s' % (n, remaps[n]) for n in (PC, FTM) if remaps[n]),

@@ -55,11 +55,17 @@ class Barriers:
         # a violated pair separates at this look-ahead point speed: any direction can do it
         self.separation_speed = 0.5 * min(self.max_linear, self.max_angular * self.look_ahead)
 
-    def pair_barriers(self, points):
-        """h_ij for i < j: (pairs (k, 2) int, h (k,))."""
+    def pair_barriers(self, points, ages=None):
+        """h_ij for i < j: (pairs (k, 2) int, h (k,)). ``ages`` (n,) s of each robot's pose:
+        each of a pair may have driven max_linear times its age towards the other since, so the
+        pair's point distance grows by their sum (as neighbour_barriers' ``extra``)."""
         i, j = pair_indices(len(points))
         d = points[i] - points[j]
-        return np.column_stack((i, j)), (d * d).sum(axis=1) - self.point_distance ** 2
+        ds = self.point_distance
+        if ages is not None:
+            ages = np.maximum(np.asarray(ages, float), 0.0)
+            ds = ds + self.max_linear * (ages[i] + ages[j])
+        return np.column_stack((i, j)), (d * d).sum(axis=1) - ds ** 2
 
     def neighbour_barriers(self, points, extra=None):
         """h_0j of robot 0 and each other point j: (pairs (k, 2) int, h (k,)); ``extra`` (k,)

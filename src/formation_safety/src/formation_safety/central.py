@@ -54,7 +54,7 @@ class SafetyFilter(Barriers):
         """Wanted point velocities with the deadlock-breaking right turn (deadlock.right_bias)."""
         return right_bias(points, u_hat, pairs, h, self.point_distance, self.bias, self.bias_range, theta, v)
 
-    def filter(self, poses, wanted, active=None, now=None, ids=None):
+    def filter(self, poses, wanted, active=None, now=None, ids=None, ages=None):
         """Filter wanted (v, w) (n, 2) of robots at poses (n, 3); returns a Result.
 
         ``active`` (n,) bool: robots whose command is ours to change; the others (no fresh
@@ -62,6 +62,9 @@ class SafetyFilter(Barriers):
         every constraint with them is the active robot's alone. ``now`` (s, any clock) turns
         on the deadlock escape, which keeps state per robot between calls under ``ids`` (n
         hashable keys, default 0..n-1: give names when the robots passed can change).
+        ``ages`` (n,) s of each pose (default 0): every pair's barrier distance grows by what
+        the two could have driven since their poses were taken (Barriers.pair_barriers), as in
+        the per-robot filter, so that late poses on a loaded machine are not taken as current.
         """
         poses = np.asarray(poses, float).reshape(-1, 3)
         wanted = np.asarray(wanted, float).reshape(-1, 2)
@@ -74,7 +77,7 @@ class SafetyFilter(Barriers):
         u_want[~active] = 0.0
         u_hat = u_want.copy()
         escaping = self.escape.escapes(points, u_hat, active, now, ids)
-        pairs, hp = self.pair_barriers(points)
+        pairs, hp = self.pair_barriers(points, ages)
         widx, wn, hw = self.wall_barriers(points)
         u_nom = self.biased(points, u_hat, pairs, hp, theta, np.where(escaping, 1.0, wanted[:, 0]))
         u_nom[~active] = 0.0

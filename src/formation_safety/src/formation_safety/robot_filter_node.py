@@ -37,6 +37,7 @@ import time
 import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Bool, Float64
+from formation_common import estop
 from formation_common.tick import loop_publisher
 
 from formation_common import params as checks
@@ -102,6 +103,7 @@ class RobotFilterNode:
         self.closest_pub = rospy.Publisher(private + 'closest', Float64, queue_size=1)
         self.blocked_pub = rospy.Publisher(private + 'blocked', Bool, queue_size=1, latch=True)
         self.blocked_pub.publish(Bool(False))
+        self.estop = estop.listener()
         self.team = team or TeamCache(names['team_poses'], self.frame_id, label)
         self.subs = []
         if not local_pose:
@@ -131,6 +133,9 @@ class RobotFilterNode:
         """Filter one wanted command and publish it on cmd_vel."""
         if not (math.isfinite(v) and math.isfinite(w)):
             self._warn('wanted', 'ignoring a non-finite cmd_vel_wanted')
+            return
+        if self.estop.active:          # the lab's emergency stop: zero until released
+            self.publish(0.0, 0.0)
             return
         now = rospy.Time.now().to_sec()
         with self.lock:

@@ -37,7 +37,13 @@ Private parameters (defaults):
                       behind it too; without it, a controller late on a loaded machine had its
                       last command filtered again, and real_time_factor 0 gave other results
                       than 1x. A controller that misses the wait is not waited for again until
-                      its next command (a paused one costs one wait).
+                      its next command (a paused one costs one wait). Poses are waited for the
+                      same way.
+
+A pose's stamp gives its age, and each pair's barrier distance grows by max_linear times the
+sum of the two ages (SafetyFilter.filter's ``ages``, as in the per-robot filter): a pose_conv
+late on a loaded machine made the central filter take 0.1-0.3 s old poses for current ones
+(swap8 in a bare root's make test: 0.378 m against 0.5 m).
 
 Per agent (relative names): subscribes <agent>/robot_pose (geometry_msgs/PoseStamped) and
 <agent>/cmd_vel_wanted (geometry_msgs/Twist); publishes <agent>/cmd_vel (geometry_msgs/Twist).
@@ -55,6 +61,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Float64, String
 
+from formation_common import estop
 from formation_common import params as checks
 from formation_common.geometry import planar_pose
 from formation_common.status import configured_team
@@ -80,6 +87,7 @@ class SafetyFilterNode:
         self.lock = threading.Lock()
         self.arrived = threading.Condition(self.lock)   # a wanted command came
         self.waited_out = set()     # agents that missed a wait: not waited for until they send again
+        self.waited_out_pose = set()   # the same for poses
         self.poses = np.zeros((n, 3))
         self.pose_t = [None] * n
         self.wanted = np.zeros((n, 2))
@@ -91,6 +99,7 @@ class SafetyFilterNode:
         self.closest_pub = rospy.Publisher('~closest_approach', Float64, queue_size=1)
         self.blocked_pub = rospy.Publisher('~blocked', String, queue_size=1, latch=True)
         self.blocked_pub.publish(String(''))
+        self.estop = estop.listener()
         self.blocked = set()
         self.subs = []
         for i, a in enumerate(agents):
@@ -103,9 +112,16 @@ class SafetyFilterNode:
             rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: ignoring a %s/robot_pose in frame %r '
                                    'or with a non-finite pose' % (self.agents[i], msg.header.frame_id))
             return
+        now = rospy.Time.now().to_sec()
+        stamp = msg.header.stamp.to_sec()
         with self.lock:
             self.poses[i] = pose
-            self.pose_t[i] = rospy.Time.now().to_sec()
+            # the pose's own time (pose_conv's stamp; a motion-capture frame's), not its arrival:
+            # its age inflates the barriers (SafetyFilter.filter's ages). A zero stamp or one
+            # from the future (another clock) counts as taken on arrival.
+            self.pose_t[i] = stamp if 0.0 < stamp <= now else now
+            self.waited_out_pose.discard(i)
+            self.arrived.notify_all()
 
     def on_wanted(self, msg, i):
         v, w = msg.linear.x, msg.angular.z
@@ -121,17 +137,22 @@ class SafetyFilterNode:
 
     def _wait_for_inputs(self, now):
         """Under the lock, simulated time: wait (``~input_wait`` wall s at most) until every
-        controller whose last command came within the previous period has sent this period's."""
+        controller whose last command came within the previous period has sent this period's,
+        and every pose that was this fresh is again (a pose_conv late on a loaded machine: the
+        simulator, paced by our cmd_vel, would otherwise step on while we filter old poses)."""
         period = 1.0 / self.opts['rate']
         deadline = time.monotonic() + self.opts['input_wait']
         while not rospy.is_shutdown():
             behind = [i for i, t in enumerate(self.wanted_t)
                       if t is not None and i not in self.waited_out and period < now - t <= 2 * period]
-            if not behind:
+            late = [i for i, t in enumerate(self.pose_t)
+                    if t is not None and i not in self.waited_out_pose and period < now - t <= 2 * period]
+            if not behind and not late:
                 return
             left = deadline - time.monotonic()
             if left <= 0:
                 self.waited_out.update(behind)
+                self.waited_out_pose.update(late)
                 return
             self.arrived.wait(left)
 
@@ -151,10 +172,11 @@ class SafetyFilterNode:
             fresh = np.array([t is not None and now - t <= self.opts['pose_timeout'] for t in self.pose_t])
             active = np.array([t is not None and now - t <= self.opts['command_timeout'] for t in self.wanted_t])
             poses, wanted = self.poses[seen].copy(), self.wanted[seen].copy()
+            ages = np.array([now - t for t in self.pose_t if t is not None])
         out = np.zeros((len(self.agents), 2))
         if seen.any():
             res = self.filt.filter(poses, wanted, (active & fresh)[seen], now=now,
-                                   ids=[self.agents[i] for i in np.flatnonzero(seen)])
+                                   ids=[self.agents[i] for i in np.flatnonzero(seen)], ages=ages)
             out[seen] = res.cmd
             out[~fresh] = 0.0
             self._report(now, np.flatnonzero(seen), poses, np.where((active & fresh)[seen, None], wanted, 0.0), res)
@@ -171,9 +193,11 @@ class SafetyFilterNode:
             if quiet:
                 rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: no robot_pose (yet, or its node stopped) from '
                                        '%s: zero velocity' % ', '.join(quiet))
+        stop = self.estop.active       # the lab's emergency stop: zero until released
         for i in np.flatnonzero(active):
             cmd = Twist()
-            cmd.linear.x, cmd.angular.z = out[i]
+            if not stop:
+                cmd.linear.x, cmd.angular.z = out[i]
             self.cmd_pubs[i].publish(cmd)
 
     def _report(self, now, idx, poses, wanted, res):

@@ -289,3 +289,27 @@ def test_an_approaching_pair_is_slowed_exactly_to_the_barrier_rate():
     h = r * r - f.point_distance ** 2
     out = f.filter(poses, np.array([[0.5, 0.0], [0.5, 0.0]]))
     np.testing.assert_allclose(out.cmd, [[f.gamma * h / (4 * r), 0.0]] * 2, atol=1e-5)
+
+
+def test_old_poses_widen_the_pair_barrier_by_what_both_could_drive():
+    """A pair's barrier distance grows by max_linear times the sum of the two poses' ages."""
+    f = SafetyFilter(ARENA)
+    points = np.array([[3.0, 5.0], [4.0, 5.0], [8.0, 8.0]])
+    _, h0 = f.pair_barriers(points)
+    _, h = f.pair_barriers(points, ages=np.array([0.1, 0.3, 0.0]))
+    ds = f.point_distance + f.max_linear * 0.4
+    assert math.isclose(h[0], 1.0 - ds ** 2)
+    assert math.isclose(h[1], h0[1] - ((f.point_distance + 0.05) ** 2 - f.point_distance ** 2))
+    assert math.isclose(h[2], h0[2] - ((f.point_distance + 0.15) ** 2 - f.point_distance ** 2))
+
+
+def test_central_filter_slows_an_approach_sooner_on_old_poses():
+    """Two robots head-on, 1.0 m apart (safe with fresh poses at full speed): with 0.2 s old
+    poses each may already be 0.1 m closer, and the filter must slow them."""
+    f = SafetyFilter(ARENA, bias=0.0)
+    poses = np.array([[4.0, 5.0, 0.0], [5.2, 5.0, math.pi]])
+    wanted = np.array([[0.5, 0.0], [0.5, 0.0]])
+    fresh = f.filter(poses, wanted)
+    old = f.filter(poses, wanted, ages=[0.2, 0.2])
+    assert old.cmd[:, 0].max() < fresh.cmd[:, 0].min() - 0.05
+    assert old.acted.all()

@@ -20,7 +20,9 @@ formation config; launch_agents and robot.launch pass them):
 Subscribes robot_pose (its own), ../<neighbour>/robot_pose for each neighbour (the agents are
 sibling namespaces: /turtle1/robot_pose beside /turtle0), both geometry_msgs/PoseStamped, and
 active_formation (formation_msgs/ActiveFormation, latched: remapped by the launch files
-to the coordinator's /formation_stabilization/active_formation). Publishes goal
+to the coordinator's /formation_stabilization/active_formation), and paused (std_msgs/Bool,
+latched: the coordinator's ~paused, remapped the same way; true: the goal is where the robot was
+when the pause came, from its own pose alone, until false). Publishes goal
 (geometry_msgs/PoseStamped). Nothing else: the agent knows nobody beyond its neighbours.
 """
 import threading
@@ -29,6 +31,7 @@ import numpy as np
 import rosgraph.names
 import rospy
 from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Bool
 from formation_common.tick import loop_publisher
 
 from formation_stabilization import config, distributed, node_common
@@ -51,6 +54,7 @@ class AgentNode:
         self.subs = [rospy.Subscriber(t, PoseStamped, self._on_pose, who, queue_size=1)
                      for who, t in sorted(self.topics.items())]
         rospy.Subscriber('active_formation', ActiveFormation, self._on_formation, queue_size=1)
+        rospy.Subscriber('paused', Bool, self._on_paused, queue_size=1)
         self.holding = False      # goals are being published (to log a stop once)
         self.last = None          # ROS time of the previous update
 
@@ -76,6 +80,14 @@ class AgentNode:
         rospy.loginfo("%s: following formation '%s' (theta %.4f rad, change %d)"
                       % (self.cfg.name, msg.formation, msg.theta, msg.change))
 
+    def _on_paused(self, msg):
+        with self.lock:
+            was = self.agent.hold.paused
+            self.agent.set_paused(msg.data)
+        if was != msg.data:
+            rospy.loginfo('%s: %s' % (self.cfg.name, 'paused: held where it is' if msg.data
+                                      else 'resumed: goals of equation (1)'))
+
     def tick(self):
         now = rospy.Time.now()
         t = now.to_sec()
@@ -85,6 +97,14 @@ class AgentNode:
                               % (self.last.to_sec(), t))
                 self.agent.forget()
             self.last = now
+            if self.agent.hold.paused:
+                goal, _ = self.agent.goal(t)
+                if goal is None:
+                    rospy.logwarn_throttle(5.0, '%s: paused, and no fresh robot_pose of its own: no goal'
+                                           % self.cfg.name)
+                else:
+                    self._publish(now, goal)
+                return
             if self.agent.b is None:
                 rospy.loginfo_throttle(5.0, '%s: waiting for the active formation on %s'
                                        % (self.cfg.name, rospy.resolve_name('active_formation')))
@@ -110,6 +130,9 @@ class AgentNode:
         if clamped:
             rospy.logwarn_throttle(5.0, '%s: goal outside the workspace %s: clamped (the formation does not fit there)'
                                    % (self.cfg.name, list(self.cfg.workspace)))
+        self._publish(now, goal)
+
+    def _publish(self, now, goal):
         msg = PoseStamped()
         msg.header.stamp = now
         msg.header.frame_id = self.cfg.frame_id

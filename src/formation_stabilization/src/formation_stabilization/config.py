@@ -169,6 +169,32 @@ def formation_shape(param, value, n, dim=None):
     return matrix(param, value, rows=n, cols=dim)
 
 
+# m from a robot's centre to a wall: a robot's radius (formation_safety's default wall_margin,
+# half the default safety distance); a slot closer to a wall than this is one no robot can hold
+WALL_MARGIN = 0.25
+FIT_STEPS = 720     # rotations tried, 0.25 degree apart (a box turned by 180 degrees is the same)
+
+
+def fit_problem(z, ws, margin=WALL_MARGIN):
+    """None when the planar formation ``z`` (n x 2) fits the arena ``ws`` at some rotation, each
+    slot ``margin`` or more from every wall (the formation may be put anywhere: equation (1) is
+    translation-free), else why, with the sizes. A formation that fits no rotation is one the
+    robots can never hold: the goals would be clamped to the walls for ever."""
+    if ws is None or z.shape[1] != 2 or len(z) < 2:
+        return None
+    room_w, room_h = ws[2] - ws[0] - 2 * margin, ws[3] - ws[1] - 2 * margin
+    th = np.pi * np.arange(FIT_STEPS) / FIT_STEPS
+    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
+    x, y = c * z[:, 0] - s * z[:, 1], s * z[:, 0] + c * z[:, 1]          # every rotation at once
+    w, h = np.ptp(x, axis=1), np.ptp(y, axis=1)
+    if np.any((w <= room_w + 1e-9) & (h <= room_h + 1e-9)):
+        return None
+    k = int(np.argmin(np.maximum(w / max(room_w, 1e-9), h / max(room_h, 1e-9))))
+    return ('does not fit the arena at any rotation: %.2f m x %.2f m at its best (%.1f deg), but the '
+            'workspace %.2f m x %.2f m leaves %.2f m x %.2f m with %.2f m from each wall'
+            % (w[k], h[k], np.degrees(th[k]), ws[2] - ws[0], ws[3] - ws[1], room_w, room_h, margin))
+
+
 def flat_formation(positions, n, dim):
     """A formation sent row-major as a flat list (the set_formation service), as an n x dim array."""
     positions = list(positions)
@@ -207,6 +233,10 @@ def from_params(params, dim=None):
     get = {k: params.get(k, DEFAULTS[k]) for k in DEFAULTS}
     frame = frame_id(get['frame_id'])
     ws = workspace(get['workspace'])
+    for name, z in shapes.items():
+        why = fit_problem(z, ws)
+        if why:
+            raise ConfigError('formations/%s' % name, why)
     return Config(
         agents=agents, workspace=ws, adjacency=a, formations=shapes, formation=active,
         h=number('h', get['h'], above=0.0, below=1.0),
@@ -235,7 +265,11 @@ def requested_formation(cfg, name, positions, dim):
                 raise ConfigError('name', 'unknown formation %r (known: %s)'
                                   % (name, ', '.join(sorted(cfg.formations))))
             return (name, cfg.formations[name]), None
-        return ('custom', flat_formation(positions, cfg.n, dim)), None
+        z = flat_formation(positions, cfg.n, dim)
+        why = fit_problem(z, cfg.workspace)
+        if why:
+            raise ConfigError('positions', why)
+        return ('custom', z), None
     except ConfigError as e:
         return None, _request(e)
 

@@ -9,7 +9,8 @@ config.from_params, with the same refusals): ~agents, ~adjacency, ~formations, ~
 Publishes ~active_formation (formation_msgs/ActiveFormation, latched): the formation
 every agent follows (name, theta, Z*, change counter), at start-up and on every change.
 Services ~set_formation, ~set_rotation (as the central node's: a bad request gets success false
-and the reason). Monitoring only: subscribes <agent>/robot_pose of every agent and publishes
+and the reason), and ~set_paused (std_srvs/SetBool) with the latched ~paused (std_msgs/Bool)
+that every agent follows: true holds each robot where it is, false lets the agents go on. Monitoring only: subscribes <agent>/robot_pose of every agent and publishes
 ~shape_error (std_msgs/Float64, while every pose is fresh) and ~status
 (formation_msgs/FormationStatus, latched; on every change and once a second of ROS
 time), as the central node does. Like it, it sets no parameter at run time.
@@ -22,6 +23,7 @@ from std_msgs.msg import Float64
 
 from formation_stabilization import algorithm, config, node_common
 from formation_stabilization.monitor import Monitor
+from formation_stabilization.pause import Hold
 from formation_msgs.msg import ActiveFormation, FormationStatus
 
 DIM = 2
@@ -48,6 +50,9 @@ class Coordinator:
         node_common.advertise_formation_services(
             cfg, DIM, lambda: (self.name, self.z, self.theta), self._select,
             followers=' (the agents follow %s)' % self.active_pub.resolved_name)
+        # the agents hold their own positions: here only the state, relayed on ~paused
+        self.hold = Hold()
+        node_common.advertise_pause(self.hold, self.lock, dict)
 
     def _publish_active(self):
         msg = ActiveFormation()

@@ -13,6 +13,7 @@ import numpy as np
 from formation_common import params as checks
 
 from . import algorithm, config
+from .pause import Hold
 
 DIM = 2
 # The agent's parameters: those it shares with the central node take its defaults.
@@ -101,6 +102,7 @@ class Agent:
         self.b = None               # this agent's row of b, once a formation is known
         self.r = None
         self.formation = None       # (name, theta, change)
+        self.hold = Hold()          # the coordinator's pause (~set_paused): held where it was
 
     @property
     def sensed(self):
@@ -119,6 +121,16 @@ class Agent:
         """Drops every pose (ROS time went backwards)."""
         self.positions.clear()
         self.stamps.clear()
+        self.hold.forget()
+
+    def set_paused(self, paused):
+        """The coordinator paused (True: hold where this robot is now, or where it is first
+        seen) or resumed (False) the formation."""
+        if paused:
+            me = self.cfg.name
+            self.hold.pause({me: self.positions[me]} if me in self.positions else {})
+        else:
+            self.hold.resume()
 
     def follow(self, name, theta, agents, positions, change):
         """Takes a formation: its own slot and its neighbours' out of Z* (row-major n x 2 in the
@@ -150,7 +162,13 @@ class Agent:
 
     def goal(self, now):
         """(goal, clamped) from the latest data, or (None, None) when a formation or a pose is
-        missing or a pose is stale (see ``waiting`` and ``silent``)."""
+        missing or a pose is stale (see ``waiting`` and ``silent``). Paused: the hold, which
+        needs only this robot's own fresh pose."""
+        if self.hold.paused:
+            name = self.cfg.name
+            if name not in self.stamps or now - self.stamps[name] > self.cfg.stale_timeout:
+                return None, None
+            return self.hold.goal(name, self.positions[name]), False
         if self.b is None or self.waiting() or self.silent(now):
             return None, None
         me = self.positions[self.cfg.name]

@@ -20,7 +20,9 @@ Publishes ~shape_error (std_msgs/Float64) at every update and ~status
 (formation_msgs/FormationStatus, latched): at once when something changes (a formation
 or rotation asked for, the first update with every pose, the formation reached or left, agents
 going silent or coming back), otherwise once a second of ROS time. Services ~set_formation,
-~set_rotation. The parameters are the node's input only: it sets none at run time.
+~set_rotation, and ~set_paused (std_srvs/SetBool: true holds every robot where it is, its goal
+its position when the pause came, until false; formation_stabilization.pause), with the latched
+~paused (std_msgs/Bool). The parameters are the node's input only: it sets none at run time.
 """
 import threading
 
@@ -33,6 +35,7 @@ from formation_common.tick import loop_publisher
 from formation_msgs.msg import FormationStatus
 
 from formation_stabilization import algorithm, config, node_common
+from formation_stabilization.pause import Hold
 
 DIM = 2  # the node works in the plane; a pose's z is ignored
 HOLD = 1.0          # s under reached_tolerance for the formation to count as reached
@@ -65,6 +68,8 @@ class FormationNode:
                      for i, name in enumerate(cfg.agents)]
         node_common.advertise_formation_services(
             cfg, DIM, lambda: (self.formation_name, self.z, self.theta), self._change)
+        self.hold = Hold()
+        node_common.advertise_pause(self.hold, self.lock, self._seen)
         self.last_tick = None
         self.last_progress = None         # ROS time of the last progress line
         self.publish_status(rospy.Time.now())
@@ -98,6 +103,10 @@ class FormationNode:
             self.positions[i] = (p.x, p.y)
             self.stamps[i] = stamp
 
+    def _seen(self):
+        """Under the lock: index -> position of every agent whose pose is in."""
+        return {i: self.positions[i] for i, s in enumerate(self.stamps) if s is not None}
+
     def _change(self, name, z, theta):
         """A formation or a rotation asked for (the services): active at once, and in ~status."""
         with self.lock:
@@ -119,9 +128,12 @@ class FormationNode:
                 goals = None
             else:
                 p = self.positions.copy()
-                goals = algorithm.update(p, self.a, self.b, self.cfg.h, self.r)
-                if self.cfg.workspace is not None:
-                    goals = self._clamp(goals)
+                if self.hold.paused:
+                    goals = np.array([self.hold.goal(i, p[i]) for i in range(self.cfg.n)])
+                else:
+                    goals = algorithm.update(p, self.a, self.b, self.cfg.h, self.r)
+                    if self.cfg.workspace is not None:
+                        goals = self._clamp(goals)
                 self.error = algorithm.shape_error(p, self.z, self.r)
                 if self.started is None:
                     self.started = now
@@ -149,6 +161,7 @@ class FormationNode:
             rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
                           % (self.last_tick.to_sec(), now.to_sec()))
             self.stamps = [None] * self.cfg.n
+            self.hold.forget()
             self.started = None
             self.below_since = None
             self.reached = False

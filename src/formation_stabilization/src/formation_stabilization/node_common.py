@@ -1,5 +1,6 @@
 """ROS glue shared by the formation node, the coordinator and formation_agent: reading a node's
-private configuration, the formation services ~set_formation and ~set_rotation, the ~status
+private configuration, the formation services ~set_formation and ~set_rotation, the pause
+(~set_paused and ~paused), the ~status
 message of the two nodes that publish one, and the periodic loop of the nodes that tick.
 
 What is refused and why is config's (ROS-free, unit-tested): config.from_params /
@@ -11,6 +12,9 @@ import sys
 
 import numpy as np
 import rospy
+
+from std_msgs.msg import Bool
+from std_srvs.srv import SetBool, SetBoolResponse
 
 from formation_common.tick import TickRate
 from formation_stabilization import config
@@ -77,6 +81,36 @@ def advertise_formation_services(cfg, dim, current, select, followers=''):
 
     return (rospy.Service('~set_formation', SetFormation, on_set_formation),
             rospy.Service('~set_rotation', SetRotation, on_set_rotation))
+
+
+def advertise_pause(hold, lock, positions, on_change=None):
+    """Offers ~set_paused (std_srvs/SetBool: true holds every robot where it is, false lets
+    equation (1) go on) and the latched ~paused (std_msgs/Bool) for a node whose pause.Hold is
+    ``hold``, guarded by ``lock``; ``positions()`` (called under the lock) gives the robots'
+    positions seen so far, key -> (x, y). ``on_change(paused)`` runs after a change, outside the
+    lock. Returns (service, publisher)."""
+    pub = rospy.Publisher('~paused', Bool, queue_size=1, latch=True)
+    pub.publish(Bool(False))
+
+    def on_set_paused(req):
+        with lock:
+            was = hold.paused
+            if req.data:
+                hold.pause(positions())
+            else:
+                hold.resume()
+        if was == req.data:
+            return SetBoolResponse(True, 'already %s' % ('paused' if was else 'running'))
+        pub.publish(Bool(req.data))
+        if req.data:
+            rospy.loginfo('paused (set_paused): every robot held where it is')
+        else:
+            rospy.loginfo('resumed (set_paused): the goals of equation (1) go on')
+        if on_change is not None:
+            on_change(req.data)
+        return SetBoolResponse(True, 'paused: every robot held where it is' if req.data else 'resumed')
+
+    return rospy.Service('~set_paused', SetBool, on_set_paused), pub
 
 
 def status_message(now, frame_id, formation, theta, z, agents, error, started, reached_at, change,

@@ -100,6 +100,36 @@ def test_requested_formation():
     assert got is None and why.startswith('positions:') and 'not finite' in why
 
 
+WORLD = (0.0, 0.0, 11.088889, 11.088889)     # turtlesim's, the default config's workspace
+
+
+def test_a_formation_that_fits_no_rotation_is_refused_with_its_sizes():
+    cfg = default_config()
+    cfg['formations']['square'] = [[0, 0], [0, 30], [30, 30], [30, 0]]    # the 30 m square
+    with pytest.raises(config.ConfigError) as e:
+        config.from_params(cfg, dim=2)
+    msg = str(e.value)
+    assert msg.startswith('~formations/square: does not fit the arena at any rotation: 30.00 m x 30.00 m')
+    assert '11.09 m x 11.09 m leaves 10.59 m x 10.59 m with 0.25 m from each wall' in msg
+
+
+def test_a_formation_that_fits_only_turned_is_accepted():
+    room = WORLD[2] - 2 * config.WALL_MARGIN                # 10.59 m; its diagonal 14.97 m
+    line = np.array([[0, 0], [4.6, 0], [9.2, 0], [14.0, 0]])
+    assert config.fit_problem(line, WORLD) is None          # 14 m: fits along the diagonal only
+    assert config.fit_problem(line * 15.2 / 14.0, WORLD)   # 15.2 m: no rotation fits
+    square = np.array([[0, 0], [0, room], [room, room], [room, 0]])
+    assert config.fit_problem(square, WORLD) is None        # exactly the room: fits
+    assert config.fit_problem(square * 1.01, WORLD)
+    assert config.fit_problem(square * 100, None) is None   # no workspace: nothing to fit
+
+
+def test_a_requested_formation_must_fit_too():
+    cfg = config.from_params(default_config(), dim=2)
+    got, why = config.requested_formation(cfg, '', [0, 0, 0, 30, 30, 30, 30, 0], 2)
+    assert got is None and why.startswith('positions: does not fit the arena at any rotation: 30.00 m x 30.00 m')
+
+
 def test_requested_rotation():
     assert config.requested_rotation(0.5) == (0.5, None)
     assert config.requested_rotation(-3) == (-3.0, None)

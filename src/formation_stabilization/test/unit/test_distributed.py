@@ -243,6 +243,47 @@ def test_agent_stops_for_a_silent_neighbour_and_resumes():
     assert ag.silent(2.6) == [] and ag.goal(2.6)[0] is not None
 
 
+def test_a_paused_agent_holds_where_it_was_and_resumes_equation_1():
+    """set_paused(True): the goal is the robot's position when the pause came, whatever it and
+    its neighbours do next, a silent neighbour included; only its own pose going stale stops
+    the goal. set_paused(False): equation (1) again, from where the robots are then."""
+    ag = _agent('turtle0', stale_timeout=2.0)
+    ag.follow('square', 0.0, NAMES, SQUARE.reshape(-1).tolist(), 0)
+    p = np.array([[1.0, 2.0], [4.0, 1.0], [3.0, 3.0], [0.5, 5.0]])
+    for k, name in enumerate(NAMES):
+        ag.pose(name, p[k, 0], p[k, 1], 1.0)
+    moving = ag.goal(1.0)[0]
+    assert not np.allclose(moving, p[0])
+    ag.set_paused(True)
+    ag.pose('turtle0', 1.04, 2.03, 1.1)        # it coasts a little past the pause
+    ag.pose('turtle2', 9.0, 9.0, 1.1)
+    assert np.allclose(ag.goal(1.1)[0], p[0]) and ag.goal(1.1)[1] is False
+    ag.set_paused(True)                         # a second request does not move the hold
+    assert np.allclose(ag.goal(2.5)[0], p[0])   # turtle1 and turtle3 silent: still held
+    assert ag.goal(3.2) == (None, None)         # its own pose 2.1 s old: no goal
+    ag.pose('turtle0', 1.04, 2.03, 3.3)
+    assert np.allclose(ag.goal(3.3)[0], p[0])
+    ag.set_paused(False)
+    for k, name in enumerate(NAMES):
+        ag.pose(name, p[k, 0] + 0.5, p[k, 1], 4.0)
+    central = alg.update(p + [0.5, 0.0], A4, alg.b_matrix(A4, SQUARE), 0.25, alg.rotation_2d(0.0))
+    assert np.allclose(ag.goal(4.0)[0], central[0], atol=1e-12)
+
+
+def test_an_agent_paused_before_its_pose_is_held_where_it_is_first_seen():
+    ag = _agent('turtle1')
+    ag.set_paused(True)
+    assert ag.goal(0.0) == (None, None)
+    ag.pose('turtle1', 3.0, 4.0, 0.1)
+    ag.pose('turtle1', 3.5, 4.0, 0.2)
+    assert np.allclose(ag.goal(0.2)[0], [3.5, 4.0])   # no formation known yet: held all the same
+    ag.pose('turtle1', 3.6, 4.0, 0.3)
+    assert np.allclose(ag.goal(0.3)[0], [3.5, 4.0])
+    ag.forget()                                        # ROS time went back: held where next seen
+    ag.pose('turtle1', 1.0, 1.0, 0.0)
+    assert np.allclose(ag.goal(0.0)[0], [1.0, 1.0])
+
+
 def test_agent_ignores_agents_that_are_not_neighbours():
     """A graph where turtle0 senses only turtle1: turtle2's pose makes no difference to its goal."""
     ag = distributed.Agent(distributed.agent_config('turtle0', {'neighbours': {'turtle1': 1.0}}))

@@ -5,6 +5,10 @@ safety filter.
     first_turn_then_move.control               at 20 Hz per turtle: wanted (v, w)
     formation_safety.central            (optional) on those commands, at the same ticks
     headless_turtlesim.kinematics.Swarm        turtlesim's 16 ms unicycle steps and wall clamp
+    headless_turtlesim.bases                   (optional, ``base``) each turtle's base (command
+                                               latency, caps, acceleration limits, timeout) and
+                                               localization (rate, latency, noise), as the
+                                               simulator's ~base runs them
 
 A run is a list of steps (formation Z*, rotation theta); each is reached when the shape error
 stays under ``tolerance`` for ``hold`` seconds, as the scenario node waits for it, and the next
@@ -18,6 +22,7 @@ import numpy as np
 from first_turn_then_move.control import FirstTurnThenMove
 from formation_stabilization import algorithm
 from formation_safety import Blocked, SafetyFilter
+from headless_turtlesim import bases as base_models
 from headless_turtlesim.kinematics import DT, WORLD, Swarm
 
 ARENA = (0.0, 0.0, WORLD, WORLD)   # the simulator's world: the arena (xmin, ymin, xmax, ymax) of the model's runs
@@ -26,8 +31,16 @@ CONTROL_DT = 0.05    # s, first_turn_then_move's default 20 Hz
 
 
 def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, step_timeout=120.0,
-        blocked_after=5.0, record=False):
+        blocked_after=5.0, record=False, base=None, seed=0, control=None):
     """Simulate one run from start poses (n, 3); ``safety`` a SafetyFilter or None.
+
+    ``base`` None or 'ideal': turtlesim's kinematics exactly; a profile name of
+    headless_turtlesim.bases ('turtlebot2', 'turtlebot3') or its figures (a dict): every turtle
+    gets that base and localization, seeded with ``seed`` and its name (turtle<i>) as the
+    simulator does, and the formation, the controllers and the filter see the localization's
+    poses (late, noisy; the filter with their ages) while the closest approach is measured on
+    the true ones. ``control`` {param: value} for every controller (the profile's caps:
+    config/base/<profile>.yaml).
 
     Returns a dict: ``reached`` (every step reached), ``took`` (seconds per reached step, as the
     scenario reports them), ``time`` (their sum), ``closest`` (closest approach of two centres,
@@ -42,12 +55,30 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
     swarm = Swarm()
     for x, y, th in start:
         swarm.add(x, y, th, 0.0)
-    ctrls = [FirstTurnThenMove() for _ in range(n)]
+    ctrls = [FirstTurnThenMove(**(control or {})) for _ in range(n)]
+    fig = base_models.resolve(base) if isinstance(base, str) else base
+    if fig is not None and base_models.base_is_ideal(fig) and base_models.pose_is_ideal(fig):
+        fig = None
+    models = streams = None
+    if fig is not None:
+        models = [base_models.BaseModel(fig) for _ in range(n)]
+        streams = [base_models.PoseStream(fig, seed, 'turtle%d' % i) for i in range(n)]
+    k_sim = 0   # simulator steps so far
     monitor = Blocked(n, safety.look_ahead, after=blocked_after) if safety is not None else None
     qps0 = safety.qps if safety is not None else 0
 
     def poses():
         return np.array(swarm.poses())[:, :3]
+
+    def seen():
+        """The poses the nodes see and their ages (s): the localization's latest (the true pose
+        before its first), or the true poses without a model."""
+        if streams is None:
+            return poses(), None
+        true = swarm.poses()
+        out = np.array([s.last[:3] if s.last is not None else true[i][:3] for i, s in enumerate(streams)])
+        ages = np.array([(k_sim - s.last_sampled) * DT if s.last is not None else 0.0 for s in streams])
+        return out, ages
 
     k_step, z, theta = 0, None, 0.0
     r = b = None
@@ -65,7 +96,7 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
 
     z, theta, r, b = select(0)
     while True:
-        p = poses()
+        p, ages = seen()
         if t >= next_formation - 1e-9:
             next_formation += FORMATION_DT
             goals = np.clip(algorithm.update(p[:, :2], a, b, h, r), 0.0, WORLD)
@@ -90,14 +121,25 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
                                for i, c in enumerate(ctrls)])
             cmd = wanted
             if safety is not None:
-                res = safety.filter(p, wanted, now=t)
+                res = safety.filter(p, wanted, now=t) if ages is None else safety.filter(p, wanted, now=t, ages=ages)
                 cmd = res.cmd
                 stopped += bool(res.stopped)
                 blocked.extend((round(t, 3), k) for k in monitor.update(t, p, wanted, cmd))
             for i in range(n):
-                swarm.command(i, cmd[i, 0], 0.0, cmd[i, 1], t)
+                if models is None:
+                    swarm.command(i, cmd[i, 0], 0.0, cmd[i, 1], t)
+                else:
+                    models[i].command(cmd[i, 0], 0.0, cmd[i, 1], k_sim)
+        if models is not None:
+            for i, m in enumerate(models):
+                swarm.vx[i], swarm.vy[i], swarm.w[i] = m.step(k_sim, t)
+                swarm.last_cmd[i] = t
         t += DT
         swarm.step(t)
+        if streams is not None:
+            for i, (st, tp) in enumerate(zip(streams, swarm.poses())):
+                st.step(k_sim, tp)
+        k_sim += 1
         p = poses()
         d, i, j = SafetyFilter.closest_approach(p)
         if d < closest:

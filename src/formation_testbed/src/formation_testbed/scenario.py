@@ -42,6 +42,9 @@ from formation_msgs.srv import SetFormation, SetRotation
 FS = 'formation_stabilization'   # the formation node, relative to the scenario's namespace
 HOLD = 1.0                       # s: as the formation node's 'reached' (node.HOLD)
 DRIVE_RATE = 20.0                # Hz of the joystick-like drive in series 2
+# the driven turtle at rest before it counts as parked: moved under REST_MOTION m in REST_TIME s
+# simulated (REST_TIMEOUT s at most)
+REST_MOTION, REST_TIME, REST_TIMEOUT = 0.002, 0.3, 3.0
 KINDS = {'start': ScenarioEvent.START, 'done': ScenarioEvent.DONE, 'summary': ScenarioEvent.SUMMARY}
 
 
@@ -241,8 +244,25 @@ class Scenario:
             tw.linear.x, tw.angular.z = v, w
             cmd.publish(tw)
             if law.mode == STOP:
+                self._come_to_rest(cmd, name, rate)
                 return
             rate.sleep()
+
+    def _come_to_rest(self, cmd, name, rate):
+        """The stick at zero until the turtle is at rest: a real base coasts on after its last
+        command (its latency, its deceleration: a TurtleBot 2 from 0.5 m/s, some 0.2 m), and the
+        parked position is where it comes to rest. At rest: moved under REST_MOTION m over
+        REST_TIME s simulated; at most REST_TIMEOUT s."""
+        t0 = rospy.get_time()
+        since, ref = t0, self.position(name)
+        while not rospy.is_shutdown():
+            cmd.publish(Twist())
+            rate.sleep()
+            now, here = rospy.get_time(), self.position(name)
+            if float(np.hypot(*(here - ref))) > REST_MOTION:
+                since, ref = now, here
+            elif now - since >= REST_TIME or now - t0 > REST_TIMEOUT:
+                return
 
 
 def main():
