@@ -103,6 +103,10 @@ class RobotFilter(Barriers):
         extra = self.max_linear * (others[:, 3] + max(0.0, float(pose_age)))
         near = centre_d <= self.range + extra
         others, stale, extra = others[near], stale[near], extra[near]
+        if not len(others):
+            alone = self._alone(me, wanted, now, closest)
+            if alone is not None:
+                return alone
         poses = np.vstack((me, others[:, :3]))
         theta = poses[:, 2]
         points = look_ahead_points(poses, self.look_ahead)
@@ -142,6 +146,34 @@ class RobotFilter(Barriers):
                                else now) if held else None
         acted = bool(np.abs(cmd - wanted).max() > 1e-6)
         return RobotResult(cmd, acted, stopped, solved, bool(escaping[0]), n - 1, closest)
+
+    def _alone(self, me, wanted, now, closest):
+        """The result of ``filter`` for a robot with no neighbour in range, when no wall's row
+        can be active and the wanted command is within the caps: the wanted command itself,
+        computed with the same arithmetic as the full path (the same floats), without building
+        the QP. None when a wall or a cap may act (the full path decides). Most calls of a
+        spread-out team are these (87 % in series 1): 77 us a call on average there, against
+        237 us with the full path (numpy's overhead on arrays of one; doc/pacing.md)."""
+        c, s = np.cos(me[2]), np.sin(me[2])
+        l = self.look_ahead
+        if self.world is not None:
+            xmin, ymin, xmax, ymax = self.world
+            off = self.wall_margin + l
+            px, py = me[0] + l * c, me[1] + l * s
+            # constraints() leaves out a wall row when max_point_speed <= gamma h (inactive)
+            if min(px - xmin - off, xmax - px - off, py - ymin - off, ymax - py - off) * self.gamma \
+                    < self.max_point_speed:
+                return None
+        v, w = wanted[0], wanted[1]
+        ux, uy = v * c - w * l * s, v * s + w * l * c          # to_point_velocity
+        along, across = c * ux + s * uy, -s * ux + c * uy       # the cap rows: e.u and e_perp.u
+        if abs(along) > self.max_linear + 1e-9 or abs(across) > self.max_angular * l + 1e-9:
+            return None
+        if now is not None:                  # not held (it moves as it wants): Escape.note_held
+            self.escape.held_since.pop(SELF, None)
+            self.held_since = None
+        cmd = np.array([float(along), float(across / l)])      # to_unicycle
+        return RobotResult(cmd, bool(np.abs(cmd - wanted).max() > 1e-6), False, False, False, 0, closest)
 
     def blocked_for(self, now):
         """s this robot has been held still although it wants to move (0: it is not)."""

@@ -196,3 +196,26 @@ def test_the_exact_qp_edge_cases():
     np.testing.assert_allclose(qp.nearest_2d([3.0, 3.0], [[1.0, 0.0], [0.0, 1.0]], [1.0, 1.0]), [1.0, 1.0])
     assert qp.nearest_2d([0.0, 0.0], [[1.0, 0.0], [-1.0, 0.0]], [-1.0, -1.0]) is None   # x <= -1 and x >= 1
     assert qp.nearest_2d([0.0, 0.0], [[0.0, 0.0]], [-1.0]) is None
+
+
+def test_a_robot_alone_gets_exactly_what_the_full_qp_path_gives():
+    """RobotFilter._alone (no neighbour in range, no wall row active, the command within the caps)
+    returns the very floats the full path computes: poses all over the arena (near the walls
+    too, where it must step aside), commands within and beyond the caps, a neighbour far off,
+    the held time and the escape's state kept the same."""
+    rng = np.random.default_rng(7)
+    fast, full = RobotFilter(ARENA), RobotFilter(ARENA)
+    full._alone = lambda *args: None           # the full path every time
+    took = 0
+    for k in range(3000):
+        pose = (rng.uniform(0.0, WORLD), rng.uniform(0.0, WORLD), rng.uniform(-math.pi, math.pi))
+        wanted = (rng.uniform(-0.6, 0.6), rng.uniform(-1.8, 1.8))
+        far = [(pose[0] + 5.0, pose[1], 0.0, 0.0)] if k % 3 == 0 else []
+        a, b = (f.filter(pose, wanted, far, now=0.05 * k) for f in (fast, full))
+        assert np.array_equal(a.cmd, b.cmd), (pose, wanted, a.cmd, b.cmd)
+        assert (a.acted, a.stopped, a.solved, a.escaping, a.neighbours, a.closest) == \
+            (b.acted, b.stopped, b.solved, b.escaping, b.neighbours, b.closest)
+        assert fast.held_since == full.held_since and fast.escape.held_since == full.escape.held_since
+        took += fast._alone(np.asarray(pose, float), np.asarray(wanted, float), None, math.inf) is not None
+    assert fast.qps == full.qps
+    assert 500 < took < 2900                    # both ways were taken: the shortcut and the full path
