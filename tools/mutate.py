@@ -177,8 +177,8 @@ MUTANTS = [
            'if pose_age > 10 * self.pose_timeout:',
            [T_DEC], 'a robot whose own pose is stale keeps driving'),
     mutant('dec_alone_ignores_walls', DEC,
-           '                    < self.max_point_speed:\n                return None\n',
-           '                    < self.max_point_speed:\n                pass\n',
+           'ymax - py - off)):\n                return None\n',
+           'ymax - py - off)):\n                pass\n',
            [T_DEC], 'the per-robot filter\'s shortcut for a robot alone passes its command near a wall '
            'too: it drives through the wall\'s barrier'),
     mutant('cen_pose_ages_ignored', CEN,

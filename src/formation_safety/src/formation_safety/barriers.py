@@ -89,6 +89,11 @@ class Barriers:
         h = np.column_stack((x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off)).ravel()
         return idx, normals, h
 
+    def wall_row_active(self, hk):
+        """Whether a wall barrier h_k can bind: gamma h_k below the fastest a point can move
+        towards the wall (otherwise its row holds for any velocity within the caps)."""
+        return self.gamma * hk < self.max_point_speed
+
     def constraints(self, points, theta, free, fixed_u, pairs, hp, widx, wn, hw, shares=None):
         """Rows G, b of G u <= b over the free robots' stacked velocities; the other robots move
         with ``fixed_u``. ``shares`` (one per pair, default 1): the part of each pair's condition
@@ -122,7 +127,7 @@ class Barriers:
             rows.append(row)
             rhs.append(b)
         for k, nk, hk in zip(widx, wn, hw):
-            if col[k] < 0 or self.max_point_speed <= self.gamma * hk:
+            if col[k] < 0 or not self.wall_row_active(hk):
                 continue
             row = np.zeros(m)
             row[2 * col[k]:2 * col[k] + 2] = -nk

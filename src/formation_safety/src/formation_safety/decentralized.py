@@ -160,9 +160,9 @@ class RobotFilter(Barriers):
             xmin, ymin, xmax, ymax = self.world
             off = self.wall_margin + l
             px, py = me[0] + l * c, me[1] + l * s
-            # constraints() leaves out a wall row when max_point_speed <= gamma h (inactive)
-            if min(px - xmin - off, xmax - px - off, py - ymin - off, ymax - py - off) * self.gamma \
-                    < self.max_point_speed:
+            # wall_barriers' h of each wall, in scalars (numpy's overhead on arrays of one is most
+            # of what this saves); the nearest wall decides, by constraints()' own rule
+            if self.wall_row_active(min(px - xmin - off, xmax - px - off, py - ymin - off, ymax - py - off)):
                 return None
         v, w = wanted[0], wanted[1]
         ux, uy = v * c - w * l * s, v * s + w * l * c          # to_point_velocity

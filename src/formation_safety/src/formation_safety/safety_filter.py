@@ -135,6 +135,13 @@ class SafetyFilterNode:
             self.waited_out.discard(i)
             self.arrived.notify_all()
 
+    @staticmethod
+    def _due(times, waited_out, now, period):
+        """The agents whose input (at ``times``) came within the previous period and not yet in
+        this one, but for those in ``waited_out``."""
+        return [i for i, t in enumerate(times)
+                if t is not None and i not in waited_out and period < now - t <= 2 * period]
+
     def _wait_for_inputs(self, now):
         """Under the lock, simulated time: wait (``~input_wait`` wall s at most) until every
         controller whose last command came within the previous period has sent this period's,
@@ -143,10 +150,8 @@ class SafetyFilterNode:
         period = 1.0 / self.opts['rate']
         deadline = time.monotonic() + self.opts['input_wait']
         while not rospy.is_shutdown():
-            behind = [i for i, t in enumerate(self.wanted_t)
-                      if t is not None and i not in self.waited_out and period < now - t <= 2 * period]
-            late = [i for i, t in enumerate(self.pose_t)
-                    if t is not None and i not in self.waited_out_pose and period < now - t <= 2 * period]
+            behind = self._due(self.wanted_t, self.waited_out, now, period)
+            late = self._due(self.pose_t, self.waited_out_pose, now, period)
             if not behind and not late:
                 return
             left = deadline - time.monotonic()

@@ -83,12 +83,11 @@ def advertise_formation_services(cfg, dim, current, select, followers=''):
             rospy.Service('~set_rotation', SetRotation, on_set_rotation))
 
 
-def advertise_pause(hold, lock, positions, on_change=None):
+def advertise_pause(hold, lock, positions):
     """Offers ~set_paused (std_srvs/SetBool: true holds every robot where it is, false lets
     equation (1) go on) and the latched ~paused (std_msgs/Bool) for a node whose pause.Hold is
     ``hold``, guarded by ``lock``; ``positions()`` (called under the lock) gives the robots'
-    positions seen so far, key -> (x, y). ``on_change(paused)`` runs after a change, outside the
-    lock. Returns (service, publisher)."""
+    positions seen so far, key -> (x, y). Returns (service, publisher)."""
     pub = rospy.Publisher('~paused', Bool, queue_size=1, latch=True)
     pub.publish(Bool(False))
 
@@ -106,8 +105,6 @@ def advertise_pause(hold, lock, positions, on_change=None):
             rospy.loginfo('paused (set_paused): every robot held where it is')
         else:
             rospy.loginfo('resumed (set_paused): the goals of equation (1) go on')
-        if on_change is not None:
-            on_change(req.data)
         return SetBoolResponse(True, 'paused: every robot held where it is' if req.data else 'resumed')
 
     return rospy.Service('~set_paused', SetBool, on_set_paused), pub
