@@ -3,16 +3,19 @@
 
 Run after `make build` and sourcing devel/setup.bash:
     /usr/bin/python3 bench/closed_loop.py [--counts 4,10,20,50,100] [--runs 1] [--seed 0]
-        [--one-process] [--rtf F] [--max-wall S] [--json FILE] [roslaunch args...]
+        [--one-process] [--spacing M] [--rtf F] [--max-wall S] [--json FILE] [roslaunch args...]
 For each team size n it writes a formation config (turtle0..turtle{n-1}, the complete graph
-with a_ij = 1/(n-1), h = 0.25, a circle of radius 3 m; for n = 4 that is a square), runs
+with a_ij = 1/(n-1), h = 0.25, a circle of radius 3 m; for n = 4 that is a square; with --spacing M
+no two slots closer than M: a larger circle, a grid beyond the world), runs
 `square.launch config:=FILE real_time_factor:=F seed:=SEED` (F: --rtf, default 0) (with `one_process:=true` when
 --one-process) on a private master, and measures, from a client node of its own:
   start-up    wall seconds from starting roslaunch to the formation node's first update (every
               agent spawned and its pose in: ~status started);
   formation   simulated seconds from that update to the formation reached (~status reached_in: the
               shape error under 0.1 m, held 1 s), and the same against the lower bound of
-              first_turn_then_move.control.min_time_to_goal from each spawn pose to its slot;
+              first_turn_then_move.control.min_time_to_goal from each spawn pose to its slot; a run
+              not reached within its wall limit (120 + 3 n s) ends there, and every figure below
+              is over the time it ran ("not reached in S", S simulated seconds);
   rtf         simulated seconds per wall second between those two moments;
   ceiling     the design's floor as a speed: the cores times 16 ms over the CPU one simulated
               step takes (the profile's total): the factor with every core busy and no wait;
@@ -55,11 +58,27 @@ CLK_TCK = os.sysconf('SC_CLK_TCK')
 CORES = os.cpu_count()
 
 
-def circle_config(n):
-    """The complete graph (a_ij = 1/(n-1)) and a circle of radius RADIUS, as the node's params."""
+def circle_config(n, spacing=None):
+    """The complete graph (a_ij = 1/(n-1)) and a circle of radius RADIUS, as the node's params.
+
+    With ``spacing`` (m): no two slots closer than that, as a safety filter needs (the formation
+    node refuses slots closer than the safety distance and warns under twice it): the circle's
+    radius grows to n * spacing / 2 pi, and a team whose circle would not fit turtlesim's world
+    (0.25 m from each wall) takes a square grid that spacing apart, centred, row after row."""
     a = [[0.0 if i == j else 1.0 / (n - 1) for j in range(n)] for i in range(n)]
-    ang = [2 * np.pi * k / n for k in range(n)]
-    circle = [[round(RADIUS * float(np.cos(t)), 6), round(RADIUS * float(np.sin(t)), 6)] for t in ang]
+    radius = RADIUS if spacing is None else max(RADIUS, n * spacing / (2 * np.pi))
+    room = 11.088889 - 2 * 0.25
+    if 2 * radius <= room:
+        ang = [2 * np.pi * k / n for k in range(n)]
+        slots = [(radius * float(np.cos(t)), radius * float(np.sin(t))) for t in ang]
+    else:
+        cols = int(np.ceil(np.sqrt(n)))
+        if (cols - 1) * spacing > room:
+            raise SystemExit('%d turtles %.2f m apart do not fit the world' % (n, spacing))
+        slots = [((k % cols) * spacing, (k // cols) * spacing) for k in range(n)]
+        mid = np.mean(slots, axis=0)
+        slots = [(float(x - mid[0]), float(y - mid[1])) for x, y in slots]
+    circle = [[round(x, 6), round(y, 6)] for x, y in slots]
     return {'agents': ['turtle%d' % k for k in range(n)], 'adjacency': a, 'formations': {'circle': circle},
             'formation': 'circle', 'h': 0.25}
 
@@ -120,14 +139,14 @@ def pct(values, q):
     return float(np.percentile(values, q)) if values else None
 
 
-def one_run(n, seed, extra, wall_limit, rtf=0.0):
+def one_run(n, seed, extra, wall_limit, rtf=0.0, spacing=None):
     import rospy
     from geometry_msgs.msg import PoseStamped, Twist
     from rosgraph_msgs.msg import Clock, Log
     from turtlesim.msg import Pose
     fd, cfg_path = tempfile.mkstemp(prefix='closed_loop_%d_' % n, suffix='.yaml')
     with os.fdopen(fd, 'w') as f:
-        yaml.safe_dump(circle_config(n), f, default_flow_style=None)
+        yaml.safe_dump(circle_config(n, spacing), f, default_flow_style=None)
     os.environ['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % free_port()
     t_launch = time.monotonic()
     proc = subprocess.Popen(['roslaunch', '--disable-title', 'formation_stabilization', 'square.launch',
@@ -182,8 +201,10 @@ def one_run(n, seed, extra, wall_limit, rtf=0.0):
         stale_at_start = len(stale)
         st = None
         while st is None:
-            if time.monotonic() > deadline or proc.poll() is not None:
-                return {'error': 'not reached', 'startup_s': startup}
+            if proc.poll() is not None:
+                return {'error': 'the launch ended before the formation was reached', 'startup_s': startup}
+            if time.monotonic() > deadline:
+                break           # not reached: the figures of the run so far, reached false
             procs |= launch_processes(proc.pid)
             st = watcher.wait(lambda s: s.reached, wall_timeout=0.5)
         t_end_wall, t_end_sim = time.monotonic(), rospy.get_time()
@@ -194,7 +215,7 @@ def one_run(n, seed, extra, wall_limit, rtf=0.0):
         # CPU per simulated step, by node, while the formation forms (start-up excluded)
         per_step = {k: 1e3 * (v - cpu_at_start.get(k, 0.0)) / steps for k, v in cpu_at_end.items()
                     if steps > 0} if steps > 0 else {}
-        reached_in = float(st.reached_in)
+        reached_in = float(st.reached_in) if st is not None else None
         watcher.close()
         final = [rospy.wait_for_message('/turtle%d/pose' % k, Pose, timeout=30)
                  for k in range(n)]
@@ -202,8 +223,9 @@ def one_run(n, seed, extra, wall_limit, rtf=0.0):
                     for (x, y, th), p in zip(spawn_poses(n, seed), final))
         sims = [s for s, _ in lat]
         walls = [w for _, w in lat if w is not None]
-        return {'turtles': n, 'seed': seed, 'startup_s': startup, 'reached_in': reached_in, 'bound': bound,
-                'ratio': reached_in / bound, 'rtf': (t_end_sim - t_start_sim) / (t_end_wall - t_start_wall),
+        return {'turtles': n, 'seed': seed, 'startup_s': startup, 'reached': st is not None,
+                'reached_in': reached_in, 'simulated_s': t_end_sim - t_start_sim, 'bound': bound,
+                'ratio': reached_in / bound if reached_in is not None else None, 'rtf': (t_end_sim - t_start_sim) / (t_end_wall - t_start_wall),
                 'cpu_s': cpu, 'cpu_per_wall_s': cpu / (t_end_wall - t_launch), 'peak_rss_mb': rss,
                 'processes': len(procs), 'latency_sim_median': pct(sims, 50), 'latency_sim_p99': pct(sims, 99),
                 'latency_wall_median': pct(walls, 50), 'latency_wall_p99': pct(walls, 99),
@@ -240,9 +262,11 @@ def table(rows, one_process):
         if not r or 'error' in r:
             lines.append('| %d | %s | %s | | | | | | | | | |' % (n, one_process, (r or {}).get('error', 'failed')))
             continue
-        lines.append('| %d | %s | %.1f | %s | %s | %.1f | %.2f | %.0f, %.2f | %.0f (%d) | %s / %s | %s / %s | %d |' % (
+        lines.append('| %d | %s | %.1f | %s | %s | %s | %s | %.0f, %.2f | %.0f (%d) | %s / %s | %s / %s | %d |' % (
             n, one_process, r['startup_s'], times(r['rtf']), times(r.get('ceiling')),
-            r['reached_in'], r['ratio'], r['cpu_s'], r['cpu_per_wall_s'], r['peak_rss_mb'], r['processes'],
+            '%.1f' % r['reached_in'] if r.get('reached_in') is not None else
+            'not reached in %.0f' % r.get('simulated_s', float('nan')),
+            fmt(r.get('ratio'), '%.2f'), r['cpu_s'], r['cpu_per_wall_s'], r['peak_rss_mb'], r['processes'],
             fmt(r['latency_sim_median'] and r['latency_sim_median'] * 1e3, '%.0f'),
             fmt(r['latency_sim_p99'] and r['latency_sim_p99'] * 1e3, '%.0f'),
             fmt(r['latency_wall_median'] and r['latency_wall_median'] * 1e3, '%.1f'),
@@ -286,6 +310,9 @@ def main():
     ap.add_argument('--one-process', action='store_true', help='pass one_process:=true to square.launch')
     ap.add_argument('--rtf', type=float, default=0.0, help='real_time_factor asked (0: as fast as it can)')
     ap.add_argument('--max-wall', type=float, metavar='S', help='start no new run after S wall seconds')
+    ap.add_argument('--spacing', type=float, metavar='M',
+                    help='slots at least M apart (a circle that grows, a grid beyond the world); '
+                         'default: the 3 m circle')
     ap.add_argument('--json', metavar='FILE')
     ap.add_argument('extra', nargs='*', help='more roslaunch args')
     args = ap.parse_args()
@@ -301,7 +328,7 @@ def main():
             if args.max_wall is not None:     # the run in flight may overrun the budget by a minute
                 limit = min(limit, max(60.0, args.max_wall - (time.monotonic() - t0) + 60.0))
             out = subprocess.run([sys.executable, __file__, '--one', str(n), str(args.seed + k), str(limit),
-                                  str(args.rtf)] + extra,
+                                  str(args.rtf), str(args.spacing or 0)] + extra,
                                  capture_output=True, text=True)
             try:
                 r = json.loads((out.stdout.strip().splitlines() or ['null'])[-1])
@@ -321,6 +348,7 @@ def main():
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'bench': 'closed_loop', 'one_process': args.one_process, 'seed': args.seed,
+                       'spacing': args.spacing,
                        'runs_per_size': args.runs, 'extra': args.extra, 'load_average': os.getloadavg()[0],
                        'rows': [dict(r or {}, turtles=n) for n, r in rows],
                        'runs': {str(n): rs for n, rs in all_runs.items()}, 'markdown': md,
@@ -330,7 +358,8 @@ def main():
 
 if __name__ == '__main__':
     if len(sys.argv) > 1 and sys.argv[1] == '--one':
-        res = one_run(int(sys.argv[2]), int(sys.argv[3]), sys.argv[6:], float(sys.argv[4]), float(sys.argv[5]))
+        res = one_run(int(sys.argv[2]), int(sys.argv[3]), sys.argv[7:], float(sys.argv[4]), float(sys.argv[5]),
+                      float(sys.argv[6]) or None)
         print(json.dumps(res))
         sys.exit(0 if res and 'error' not in res else 1)
     sys.exit(main())

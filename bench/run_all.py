@@ -35,7 +35,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # safety.py (200 runs of each scenario: about 12 minutes alone), one_process.py (about 17
 # minutes; the closed-loop steps below compare one process with separate ones),
 # distributed.py (live central and distributed runs seed by seed).
-BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py'}   # hosts.py: root, namespaces
+# spacing.py (a team to formations spaced 0.94-1.25 m apart: the spacing check's evidence).
+BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py',   # hosts.py: root, namespaces
+           'spacing.py'}
 
 
 def unplanned(steps):
@@ -185,7 +187,8 @@ def paced_table(results):
             what, r['turtles'], '%g×' % asked if asked else 'as fast as it can (0)', x(r.get('rtf')),
             ', '.join(x(q['rtf']) for q in runs), x(r.get('ceiling')),
             '%.0f %%' % (100 * r['rtf'] / r['ceiling']) if r.get('ceiling') else 'n/a',
-            r.get('reached_in', float('nan')), r.get('stale_warnings_after_start', 0)))
+            r.get('reached_in') if r.get('reached_in') is not None else float('nan'),
+            r.get('stale_warnings_after_start', 0)))
     return '\n'.join(lines)
 
 

@@ -33,6 +33,8 @@ BY_HAND_FIGURES = {
                         'the safety filter from starts with a pair already close'),
     'hosts.py': ('../bench/hosts.md', 'the team on its own hosts (network namespaces) against one host, and '
                  'what a fault costs (root)'),
+    'spacing.py': ('../bench/spacing.md', 'how far apart a formation\'s slots must be for the filter to let a '
+                   'team of twenty reach it'),
 }
 
 

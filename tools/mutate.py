@@ -265,6 +265,25 @@ MUTANTS = [
            '    if np.any((w <= room_w + 1e-9) & (h <= room_h + 1e-9)):\n',
            '    if True:\n',
            [T_CONF], 'a formation larger than the arena is accepted: goals clamped to the walls for ever'),
+    mutant('launch_spacing_not_passed', 'src/formation_bringup/launch/formation.launch',
+           '    <rosparam command="load" file="$(arg config)"/>\n'
+           '    <param if="$(eval arg(\'config\') == arg(\'default_config\'))" name="formation" value="$(arg formation)"/>\n'
+           '    <!-- with a filter: formations with slots closer than safety_distance are refused, under twice it warned of -->\n'
+           '    <param if="$(arg any_safety)" name="safety_distance" value="$(arg safety_distance)"/>\n'
+           '  </node>\n'
+           '  <!-- distributed:=true',
+           '    <rosparam command="load" file="$(arg config)"/>\n'
+           '    <param if="$(eval arg(\'config\') == arg(\'default_config\'))" name="formation" value="$(arg formation)"/>\n'
+           '  </node>\n'
+           '  <!-- distributed:=true',
+           ['rostest:formation_bringup launch_errors.test'],
+           'the launch files do not give the formation node the filter\'s safety distance: a formation '
+           'the filter can never let the robots hold starts, and runs for ever'),
+    mutant('conf_slots_spacing_unchecked', CONF,
+           '    if d < safety_distance - 1e-9:\n',
+           '    if False:\n',
+           [T_CONF], 'a formation whose slots are closer than the safety distance is accepted: the filter '
+           'holds the robots against each other for ever'),
     # --- the pause (~set_paused) -------------------------------------------------------------------
     mutant('pause_node_ignored', 'src/formation_stabilization/src/formation_stabilization/node.py',
            '                if self.hold.paused:\n',

@@ -69,6 +69,8 @@
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
+    <!-- with a filter: formations with slots closer than safety_distance are refused, under twice it warned of -->
+    <param if="$(arg any_safety)" name="safety_distance" value="$(arg safety_distance)"/>
   </node>
   <!-- distributed:=true: no central formation node. The coordinator, under the same name, owns
        set_formation / set_rotation and the status, and publishes the active formation that every
@@ -78,6 +80,8 @@
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
+    <!-- with a filter: formations with slots closer than safety_distance are refused, under twice it warned of -->
+    <param if="$(arg any_safety)" name="safety_distance" value="$(arg safety_distance)"/>
   </node>
 
   <!-- safety:=central: the controllers publish cmd_vel_wanted (agent.launch); this node keeps every

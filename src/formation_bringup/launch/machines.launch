@@ -65,6 +65,7 @@
       <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
       <rosparam command="load" file="$(arg config)"/>
       <param if="$(eval arg('formation') != '')" name="formation" value="$(arg formation)"/>
+      <param if="$(eval arg('safety_mode') != 'false')" name="safety_distance" value="$(arg safety_distance)"/>
     </node>
     <!-- the emergency stop (formation.launch's with the simulator): every robot's last layer listens -->
     <node pkg="formation_safety" type="emergency_stop" name="emergency_stop" output="screen" required="true">

@@ -66,6 +66,14 @@ class LaunchErrors(unittest.TestCase):
         self.assertIn('~adjacency: has 4 rows, expected 3', out)
         rospy.loginfo('agents mismatch: launch ended after %.1f s' % took)
 
+    def test_slots_closer_than_the_safety_distance_stop_the_launch(self):
+        # the launch's safety (robot, the default) gives the formation node the filter's distance
+        forms = dict(default_config()['formations'], line=[[0, 0], [0.3, 0.3], [2, 2], [3, 3]])
+        out, took = run_launch(self, ['config:=' + self.config(formations=forms)])
+        self.assertIn('~formations/line: the slots of turtle0 and turtle1 are 0.42 m apart, under the '
+                      'safety distance 0.50 m', out)
+        rospy.loginfo('crowded slots: launch ended after %.1f s' % took)
+
     def test_unknown_simulator_stops_the_launch(self):
         out, took = run_launch(self, ['sim:=gazebo'])
         self.assertIn('unknown sim:=gazebo', out)

@@ -94,4 +94,8 @@ CASES = [
     ('stale_timeout zero', setter('stale_timeout', 0.0), '~stale_timeout'),
     ('frame_id empty', setter('frame_id', ''), '~frame_id'),
     ('formation larger than the arena', _line_rows([[0, 0], [10, 10], [20, 20], [30, 30]]), '~formations/line'),
+    ('safety_distance negative', setter('safety_distance', -0.5), '~safety_distance'),
+    ('slots closer than the safety distance',
+     lambda c: (c.update(safety_distance=0.5), _line_rows([[0, 0], [0.3, 0.3], [2, 2], [3, 3]])(c)),
+     '~formations/line'),
 ]

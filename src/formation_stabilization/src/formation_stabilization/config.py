@@ -15,7 +15,8 @@ from formation_common import params as checks
 from . import algorithm
 
 DEFAULTS = {'h': 0.25, 'theta': 0.0, 'rate': 10.0, 'reached_tolerance': 0.1,
-            'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None}
+            'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None,
+            'safety_distance': 0.0}     # m the robots' safety filter keeps; 0: none (no spacing check)
 REQUIRED = ('agents', 'adjacency', 'formations', 'formation')
 KNOWN = REQUIRED + tuple(DEFAULTS)      # every parameter the formation node reads
 
@@ -42,7 +43,9 @@ class Config:
     stale_timeout: float = DEFAULTS['stale_timeout']
     frame_id: str = DEFAULTS['frame_id']
     workspace: tuple = None           # (xmin, ymin, xmax, ymax) or None
+    safety_distance: float = 0.0      # m between centres the robots' filter keeps, 0: no filter
     anchors: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)   # what start-up logs: slots the filter crowds
 
     @property
     def n(self):
@@ -195,6 +198,43 @@ def fit_problem(z, ws, margin=WALL_MARGIN):
             % (w[k], h[k], np.degrees(th[k]), ws[2] - ws[0], ws[3] - ws[1], room_w, room_h, margin))
 
 
+def closest_slots(z):
+    """(distance, i, j) of the two closest slots of the formation ``z`` (n x d, n >= 2)."""
+    from scipy.spatial import cKDTree
+    d, k = cKDTree(z).query(z, k=2)
+    i = int(np.argmin(d[:, 1]))
+    return float(d[i, 1]), min(i, int(k[i, 1])), max(i, int(k[i, 1]))
+
+
+def spacing_problem(z, agents, safety_distance):
+    """(refusal, warning) for the formation ``z`` (n x d) under a safety filter that keeps every
+    two robot centres ``safety_distance`` apart (0: no filter, no check); each None or why, with
+    the closest two slots and the sizes.
+
+    Two slots closer than the safety distance are a formation the filter can never let the
+    robots hold: refused (a 100-turtle circle of radius 3 m has its slots 0.19 m apart, and the
+    robots pushed for ever against each other's barriers). Slots under twice the safety distance
+    are allowed but crowded: at the filter's default look-ahead (0.1 m) and buffer (0.1 m) its
+    barrier is on points 0.8 m apart that swing 0.1 m around each centre as a robot turns, so two
+    robots closer than 1.0 m cannot both turn on the spot, and a ring of them is a fence no
+    robot passes. Twenty turtles from random starts to a circle (bench/spacing.md, the model):
+    slots 0.94 m apart, 0 of 8 starts reached in 120 s with either filter; 1.10 m, 5 of 8 per
+    robot (8 central), 3-4x the unfiltered time; 1.25 m, 8 of 8 per robot (7 central)."""
+    if safety_distance <= 0.0 or len(z) < 2:
+        return None, None
+    d, i, j = closest_slots(z)
+    pair = 'the slots of %s and %s are %.2f m apart' % (agents[i], agents[j], d)
+    if d < safety_distance - 1e-9:
+        return ('%s, under the safety distance %.2f m: the safety filter keeps every two robots that '
+                'far apart, so they could never hold this formation (spread it, or run without a '
+                'filter)' % (pair, safety_distance)), None
+    if d < 2.0 * safety_distance - 1e-9:
+        return None, ('%s, under twice the safety distance (%.2f m): the filter will not let two robots '
+                      'this close both turn on the spot, so reaching this formation may take long or '
+                      'stall (spread it to %.2f m)' % (pair, 2.0 * safety_distance, 2.0 * safety_distance))
+    return None, None
+
+
 def flat_formation(positions, n, dim):
     """A formation sent row-major as a flat list (the set_formation service), as an n x dim array."""
     positions = list(positions)
@@ -233,10 +273,17 @@ def from_params(params, dim=None):
     get = {k: params.get(k, DEFAULTS[k]) for k in DEFAULTS}
     frame = frame_id(get['frame_id'])
     ws = workspace(get['workspace'])
+    distance = number('safety_distance', get['safety_distance'], at_least=0.0)
+    warnings = []
     for name, z in shapes.items():
         why = fit_problem(z, ws)
         if why:
             raise ConfigError('formations/%s' % name, why)
+        why, warn = spacing_problem(z, agents, distance)
+        if why:
+            raise ConfigError('formations/%s' % name, why)
+        if warn:
+            warnings.append('formation %r: %s' % (name, warn))
     return Config(
         agents=agents, workspace=ws, adjacency=a, formations=shapes, formation=active,
         h=number('h', get['h'], above=0.0, below=1.0),
@@ -244,7 +291,7 @@ def from_params(params, dim=None):
         rate=number('rate', get['rate'], above=0.0),
         reached_tolerance=number('reached_tolerance', get['reached_tolerance'], above=0.0),
         stale_timeout=number('stale_timeout', get['stale_timeout'], above=0.0),
-        frame_id=frame,
+        frame_id=frame, safety_distance=distance, warnings=warnings,
         anchors=[agents[i] for i in np.flatnonzero(algorithm.out_degrees(a) == 0)])
 
 
@@ -258,7 +305,10 @@ def _request(field_reason):
 def requested_formation(cfg, name, positions, dim):
     """What a set_formation request (``name``, ``positions``) asks of a ``Config``: returns
     ((name, Z*), None), with ``name`` one of ``cfg.formations`` or, when empty, 'custom' and the
-    row-major ``positions`` as n x dim; or (None, why) naming the request field refused."""
+    row-major ``positions`` as n x dim; or (None, why) naming the request field refused. A custom
+    formation is refused as a configured one would be: one that does not fit the arena, or whose
+    slots are closer than the safety distance (crowded ones are the caller's to warn of:
+    spacing_problem)."""
     try:
         if name:
             if name not in cfg.formations:
@@ -267,6 +317,9 @@ def requested_formation(cfg, name, positions, dim):
             return (name, cfg.formations[name]), None
         z = flat_formation(positions, cfg.n, dim)
         why = fit_problem(z, cfg.workspace)
+        if why:
+            raise ConfigError('positions', why)
+        why = spacing_problem(z, cfg.agents, cfg.safety_distance)[0]
         if why:
             raise ConfigError('positions', why)
         return ('custom', z), None

@@ -48,10 +48,13 @@ def read_private_config(known, parse, who):
     for key in sorted(set(params) - set(known)):
         rospy.logwarn('unknown parameter ~%s ignored' % key)
     try:
-        return parse(params)
+        cfg = parse(params)
     except config.ConfigError as e:
         rospy.logfatal('%s refuses its configuration: %s' % (who, e))
         sys.exit(1)
+    for text in getattr(cfg, 'warnings', ()):
+        rospy.logwarn(text)
+    return cfg
 
 
 def advertise_formation_services(cfg, dim, current, select, followers=''):
@@ -67,6 +70,10 @@ def advertise_formation_services(cfg, dim, current, select, followers=''):
         name, z = asked
         select(name, z, current()[2])
         rospy.loginfo("formation set to '%s'%s" % (name, followers))
+        crowded = config.spacing_problem(z, cfg.agents, cfg.safety_distance)[1]
+        if crowded:
+            rospy.logwarn("formation '%s': %s" % (name, crowded))
+            return SetFormationResponse(True, "formation '%s' active; warning: %s" % (name, crowded))
         return SetFormationResponse(True, "formation '%s' active" % name)
 
     def on_set_rotation(req):

@@ -1,5 +1,6 @@
 """Unit tests of configuration validation: every refusal of the contract names its parameter."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -128,6 +129,53 @@ def test_a_requested_formation_must_fit_too():
     cfg = config.from_params(default_config(), dim=2)
     got, why = config.requested_formation(cfg, '', [0, 0, 0, 30, 30, 30, 30, 0], 2)
     assert got is None and why.startswith('positions: does not fit the arena at any rotation: 30.00 m x 30.00 m')
+
+
+def test_slots_closer_than_the_safety_distance_are_refused_naming_the_pair():
+    cfg = default_config()
+    cfg['safety_distance'] = 0.5
+    ang = 2 * np.pi * np.arange(100) / 100
+    cfg['agents'] = ['turtle%d' % i for i in range(100)]
+    cfg['adjacency'] = ((np.ones((100, 100)) - np.eye(100)) / 99).tolist()
+    cfg['formations'] = {'circle': (3.0 * np.column_stack((np.cos(ang), np.sin(ang)))).tolist()}
+    cfg['formation'] = 'circle'
+    with pytest.raises(config.ConfigError) as e:
+        config.from_params(cfg, dim=2)
+    assert re.match(r'~formations/circle: the slots of turtle\d+ and turtle\d+ are 0.19 m apart, '
+                    r'under the safety distance 0.50 m: ', str(e.value))
+    cfg['safety_distance'] = 0.0                              # no filter: any spacing
+    assert config.from_params(cfg, dim=2).warnings == []
+
+
+def test_crowded_slots_are_warned_of_and_spread_ones_pass():
+    z = np.array([[0, 0], [0.94, 0], [3, 0], [3, 3]])
+    names = ['a', 'b', 'c', 'd']
+    why, warn = config.spacing_problem(z, names, 0.5)
+    assert why is None and warn.startswith('the slots of a and b are 0.94 m apart, under twice the safety '
+                                           'distance (1.00 m)')
+    assert config.spacing_problem(z, names, 0.4) == (None, None)      # 0.94 >= 0.8
+    assert config.spacing_problem(z, names, 0.0) == (None, None)      # no filter
+    assert config.spacing_problem(z, names, 0.95)[0].startswith('the slots of a and b are 0.94 m apart')
+    assert config.closest_slots(z[::-1]) == (pytest.approx(0.94), 2, 3)
+    cfg = default_config()
+    cfg['safety_distance'] = 0.8                              # the line's slots are 1.41 m apart
+    got = config.from_params(cfg, dim=2)
+    assert got.safety_distance == 0.8
+    assert got.warnings == ["formation 'line': the slots of turtle0 and turtle1 are 1.41 m apart, under "
+                            "twice the safety distance (1.60 m): the filter will not let two robots this "
+                            "close both turn on the spot, so reaching this formation may take long or "
+                            "stall (spread it to 1.60 m)"]
+    assert config.from_params(default_config(), dim=2).warnings == []    # no filter given: none
+
+
+def test_a_requested_formation_must_be_spaced_for_the_filter():
+    cfg = default_config()
+    cfg['safety_distance'] = 0.5
+    cfg = config.from_params(cfg, dim=2)
+    got, why = config.requested_formation(cfg, '', [0, 0, 0.4, 0, 3, 0, 3, 3], 2)
+    assert got is None and why.startswith('positions: the slots of turtle0 and turtle1 are 0.40 m apart')
+    (name, z), why = config.requested_formation(cfg, '', [0, 0, 0.6, 0, 3, 0, 3, 3], 2)
+    assert why is None and name == 'custom'                  # crowded, allowed: the node warns
 
 
 def test_requested_rotation():
