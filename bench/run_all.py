@@ -2,14 +2,14 @@
 """`make bench`: runs the benchmarks of its plan and writes bench/results.md and bench/results.json.
 
 Run after `make build` and sourcing devel/setup.bash:
-    /usr/bin/python3 bench/run_all.py [--seeds 6] [--budget 14] [--out bench]
+    /usr/bin/python3 bench/run_all.py [--seeds 6] [--budget 20] [--out bench]
 Each benchmark runs as its own process, one after the other (they would disturb each other's
 timings side by side), with --json to a temporary file; this script gathers those figures,
 with the date, the machine's core count and load, the versions and the commit, into
 results.json, and the same figures as Markdown tables into results.md (tools/bench_doc.py then
 writes doc/benchmarks.md and the README's figures from results.json).
 Nothing here passes or fails: a benchmark that exits non-zero is recorded as such, and the
-rest still run. The time-to-formation runs stop starting new seeds when the budget (14 minutes)
+rest still run. The time-to-formation runs stop starting new seeds when the budget (20 minutes)
 would be exceeded, and the tables say how many seeds ran. Every bench/*.py must be in the plan
 or in BY_HAND (run by hand), so that none is silently left out.
 """
@@ -30,7 +30,7 @@ import scipy
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-# Run by hand only, for make bench's 14 minutes (doc/measurements.md gives each one's command and
+# Run by hand only, for make bench's 20 minutes (doc/measurements.md gives each one's command and
 # date; tools/bench_doc.py links their figures):
 # safety.py (200 runs of each scenario: about 12 minutes alone), one_process.py (about 17
 # minutes; the closed-loop steps below compare one process with separate ones),
@@ -40,6 +40,16 @@ BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py', '
            'spacing.py'}
 
 
+def budgeted(step):
+    """True for a step of the plan that runs until its share of the budget is spent: the
+    time-to-formation series and the closed loop by team size. The paced steps are bounded by
+    their own --runs (a few runs of four turtles) and run whole: held to a share of the budget,
+    the 2026-12-18 plan gave the time-to-formation series 2 and 6 s, one seed each."""
+    key, script, args = step
+    return script == 'time_to_formation.py' or (script == 'closed_loop.py' and '--runs' not in args
+                                                 and '--rtf' not in args and key != 'paced_50_one_process')
+
+
 def unplanned(steps):
     """The benchmark scripts in bench/ that neither ``steps`` nor BY_HAND name."""
     planned = {s for _, s, _ in steps} | {os.path.basename(__file__)} | BY_HAND
@@ -47,8 +57,8 @@ def unplanned(steps):
 
 
 def plan(seeds):
-    """(key, script, args): what `make bench` runs, in this order; about 9 minutes on 2 cores
-    when the machine is otherwise idle (the time-to-formation runs are held to the budget)."""
+    """(key, script, args): what `make bench` runs, in this order; the 20-minute budget on 2
+    cores (the time-to-formation series and the scale steps are held to it, see budgeted)."""
     s = str(seeds)
     return [
         ('algorithm_step', 'algorithm_step.py', []),
@@ -246,7 +256,7 @@ def main():
     ap.add_argument('--seeds', type=int, default=6, help='seeds per time-to-formation configuration')
     ap.add_argument('--out', default=HERE, help='where results.md, results.json and results.log go')
     ap.add_argument('--only', help='comma-separated keys of PLAN to run (for trying one)')
-    ap.add_argument('--budget', type=float, default=14.0,
+    ap.add_argument('--budget', type=float, default=20.0,
                     help='minutes for the whole run: time-to-formation stops starting seeds to keep it')
     args = ap.parse_args()
     steps = plan(args.seeds)
@@ -265,11 +275,11 @@ def main():
     results = {}
     with open(os.path.join(args.out, 'results.log'), 'w') as log:
         for k, (key, script, sargs) in enumerate(steps):
-            if script in ('time_to_formation.py', 'closed_loop.py'):
-                # The closed-loop runs take what is left of the budget, shared out evenly, less a
+            if budgeted((key, script, sargs)):
+                # The open-ended runs take what is left of the budget, shared out evenly, less a
                 # minute for the seed in flight when a share runs out (about 45 s on a loaded machine).
-                # (closed_loop.py, last, takes what is left; a time-to-formation series at most 200 s)
-                left = sum(1 for s in steps[k:] if s[1] in ('time_to_formation.py', 'closed_loop.py'))
+                # (the scale steps, last, take what is left; a time-to-formation series at most 200 s)
+                left = sum(1 for s in steps[k:] if budgeted(s))
                 share = (args.budget * 60 - (time.monotonic() - t0) - 60 * left) / left
                 if script == 'time_to_formation.py':
                     share = min(share, 200.0)

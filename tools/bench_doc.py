@@ -112,7 +112,7 @@ def ttf_notes(data):
                          % (what, f['seeds'], f.get('seeds_asked', f['seeds'])))
     if not parts:
         return ''
-    return ('The time-to-formation runs stop starting seeds when their share of the 14-minute '
+    return ('The time-to-formation runs stop starting seeds when their share of the 20-minute '
             'budget would run out: %s. The lower bound is each turtle turning toward its final slot '
             'and then driving straight to it at `max_linear`.' % '; '.join(parts))
 
@@ -146,7 +146,7 @@ def benchmarks_md(data, ra=None):
         'Re-make them with `make bench` (it runs `bench/run_all.py`, then this generator). Medians of '
         'several runs where there are several; ratios were measured side by side in one run and move '
         'much less with the load than absolute times do. Not pass/fail tests.', '',
-        'Not run by `make bench` (for its 14 minutes; each is run by hand, its figures in a dated file):', '',
+        'Not run by `make bench` (for its 20 minutes; each is run by hand, its figures in a dated file):', '',
         '\n'.join(by_hand), '',
         'Other figures measured by hand, each with its date and command: [measurements.md](measurements.md).', '',
         '## One step of equation (1), and b (`bench/algorithm_step.py`)', '',
