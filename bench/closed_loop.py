@@ -49,6 +49,8 @@ import yaml
 
 from first_turn_then_move.control import DEFAULTS, min_time_to_goal
 from formation_testbed.placement import spawn_poses
+from formation_stabilization.config import WALL_MARGIN
+from headless_turtlesim.kinematics import WORLD
 from formation_common.processes import (alive, free_port, launch_processes, stop_roslaunch,
                                                       wait_for_launch)
 
@@ -64,10 +66,10 @@ def circle_config(n, spacing=None):
     With ``spacing`` (m): no two slots closer than that, as a safety filter needs (the formation
     node refuses slots closer than the safety distance and warns under twice it): the circle's
     radius grows to n * spacing / 2 pi, and a team whose circle would not fit turtlesim's world
-    (0.25 m from each wall) takes a square grid that spacing apart, centred, row after row."""
+    (WALL_MARGIN from each wall, as the formation node checks) takes a square grid that spacing apart, centred, row after row."""
     a = [[0.0 if i == j else 1.0 / (n - 1) for j in range(n)] for i in range(n)]
     radius = RADIUS if spacing is None else max(RADIUS, n * spacing / (2 * np.pi))
-    room = 11.088889 - 2 * 0.25
+    room = WORLD - 2 * WALL_MARGIN
     if 2 * radius <= room:
         ang = [2 * np.pi * k / n for k in range(n)]
         slots = [(radius * float(np.cos(t)), radius * float(np.sin(t))) for t in ang]
