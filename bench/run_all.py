@@ -36,8 +36,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # minutes; the closed-loop steps below compare one process with separate ones),
 # distributed.py (live central and distributed runs seed by seed).
 # spacing.py (a team to formations spaced 0.94-1.25 m apart: the spacing check's evidence).
+# robot_filter.py (the per-robot filter's cost per command against another commit's, on the
+# same recorded calls: a before/after of a change, not a figure of one tree).
 BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py',   # hosts.py: root, namespaces
-           'spacing.py'}
+           'spacing.py', 'robot_filter.py'}
 
 
 def budgeted(step):

@@ -35,6 +35,8 @@ BY_HAND_FIGURES = {
                  'what a fault costs (root)'),
     'spacing.py': ('../bench/spacing.md', 'how far apart a formation\'s slots must be for the filter to let a '
                    'team of twenty reach it'),
+    'robot_filter.py': ('../bench/robot_filter.md', 'the per-robot filter\'s cost per command against another '
+                        'commit\'s, on the same recorded calls'),
 }
 
 

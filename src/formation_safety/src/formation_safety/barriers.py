@@ -28,6 +28,24 @@ def pair_indices(n):
     return i, j
 
 
+@functools.lru_cache(maxsize=None)
+def star_pairs(k):
+    """(k, 2) pairs (0, j) of robot 0 and each of k others (cached, read-only)."""
+    pairs = np.column_stack((np.zeros(k, int), np.arange(1, k + 1)))
+    pairs.flags.writeable = False
+    return pairs
+
+
+@functools.lru_cache(maxsize=None)
+def wall_rows(n):
+    """(robot index (4n,), inward normal (4n, 2)) of the four walls of n points (cached,
+    read-only): x >= xmin, x <= xmax, y >= ymin, y <= ymax."""
+    idx = np.repeat(np.arange(n), 4)
+    normals = np.tile(np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]]), (n, 1))
+    idx.flags.writeable = normals.flags.writeable = False
+    return idx, normals
+
+
 def closest_approach(poses):
     """(distance, i, j) of the closest pair of centres; (inf, -1, -1) with fewer than two."""
     xy = np.asarray(poses, float).reshape(-1, 3)[:, :2]
@@ -71,10 +89,9 @@ class Barriers:
         """h_0j of robot 0 and each other point j: (pairs (k, 2) int, h (k,)); ``extra`` (k,)
         m added to the point distance of each neighbour (a stale one's possible travel)."""
         k = len(points) - 1
-        pairs = np.column_stack((np.zeros(k, int), np.arange(1, k + 1)))
         d = points[0] - points[1:]
-        ds = self.point_distance + (np.zeros(k) if extra is None else np.asarray(extra, float))
-        return pairs, (d * d).sum(axis=1) - ds ** 2
+        ds = self.point_distance if extra is None else self.point_distance + np.asarray(extra, float)
+        return star_pairs(k), (d * d).sum(axis=1) - ds ** 2
 
     def wall_barriers(self, points):
         """(robot index, inward normal (2,), h) for every wall of every point."""
@@ -82,12 +99,11 @@ class Barriers:
             return np.zeros(0, int), np.zeros((0, 2)), np.zeros(0)
         xmin, ymin, xmax, ymax = self.world
         off = self.wall_margin + self.look_ahead
-        n = len(points)
-        idx = np.repeat(np.arange(n), 4)
-        normals = np.tile(np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]]), (n, 1))
+        idx, normals = wall_rows(len(points))
         x, y = points[:, 0], points[:, 1]
-        h = np.column_stack((x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off)).ravel()
-        return idx, normals, h
+        h = np.empty((len(points), 4))
+        h[:, 0], h[:, 1], h[:, 2], h[:, 3] = x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off
+        return idx, normals, h.ravel()
 
     def wall_row_active(self, hk):
         """Whether a wall barrier h_k can bind: gamma h_k below the fastest a point can move
@@ -99,50 +115,60 @@ class Barriers:
         with ``fixed_u``. ``shares`` (one per pair, default 1): the part of each pair's condition
         these rows enforce; the decentralised filter takes 1/2 of a pair whose other robot
         enforces the other half (Wang, Ames, Egerstedt 2017), 1 where it takes it all."""
-        col = -np.ones(len(points), int)
-        col[free] = np.arange(len(free))
-        m = 2 * len(free)
-        rows, rhs = [], []
-        reach = 2.0 * self.max_point_speed
-        shares = np.ones(len(hp)) if shares is None else np.asarray(shares, float)
-        for (i, j), hij, share in zip(pairs, hp, shares):
-            if col[i] < 0 and col[j] < 0:
+        # scalars, one array at the end: the per-robot filter builds these for a handful of
+        # neighbours at every command, where numpy's cost per call on arrays of two was most of it
+        col = {int(k): c for c, k in enumerate(free)}
+        m = 2 * len(col)
+        pts = np.asarray(points, float).tolist()
+        fixed = None
+        gamma, reach, sep = self.gamma, 2.0 * self.max_point_speed, self.separation_speed
+        shares = [1.0] * len(hp) if shares is None else np.asarray(shares, float).tolist()
+        entries, rhs = [], []            # (row, column, value) of the non-zero entries; b
+        for (i, j), hij, share in zip(np.asarray(pairs, int).reshape(-1, 2).tolist(),
+                                       np.asarray(hp, float).tolist(), shares):
+            ci, cj = col.get(i), col.get(j)
+            if ci is None and cj is None:
                 continue
-            d = points[i] - points[j]
-            r = math.sqrt(float(d @ d))
+            dx, dy = pts[i][0] - pts[j][0], pts[i][1] - pts[j][1]
+            r = math.sqrt(dx * dx + dy * dy)
+            b = share * gamma * hij
             # |2 d'(u_i - u_j)| <= 2 r (2 v_max): a pair that far apart cannot become active
-            if 2.0 * r * reach <= share * self.gamma * hij:
+            if 2.0 * r * reach <= b:
                 continue
-            row = np.zeros(m)
-            b = share * self.gamma * hij
             if hij < 0:
                 # already too close (late poses, a robot driven by hand): ask for a separation
                 # speed the caps can give, so that the pair can recover instead of freezing
-                b = max(b, -share * r * self.separation_speed)
-            for k, sign in ((i, -2.0), (j, 2.0)):
-                if col[k] >= 0:
-                    row[2 * col[k]:2 * col[k] + 2] = sign * d
+                b = max(b, -share * r * sep)
+            row = len(rhs)
+            for k, c, sign in ((i, ci, -2.0), (j, cj, 2.0)):
+                if c is not None:
+                    entries += ((row, 2 * c, sign * dx), (row, 2 * c + 1, sign * dy))
                 else:
-                    b -= sign * float(d @ fixed_u[k])
-            rows.append(row)
+                    if fixed is None:
+                        fixed = np.asarray(fixed_u, float).tolist()
+                    b -= sign * (dx * fixed[k][0] + dy * fixed[k][1])
             rhs.append(b)
-        for k, nk, hk in zip(widx, wn, hw):
-            if col[k] < 0 or not self.wall_row_active(hk):
+        for k, nk, hk in zip(np.asarray(widx, int).tolist(), np.asarray(wn, float).reshape(-1, 2).tolist(),
+                             np.asarray(hw, float).tolist()):
+            c = col.get(k)
+            if c is None or not self.wall_row_active(hk):
                 continue
-            row = np.zeros(m)
-            row[2 * col[k]:2 * col[k] + 2] = -nk
-            rows.append(row)
-            rhs.append(self.gamma * hk)
-        for c, k in enumerate(free):
-            e = np.array([math.cos(theta[k]), math.sin(theta[k])])
-            ep = np.array([-e[1], e[0]])
-            for vec, cap in ((e, self.max_linear), (ep, self.max_angular * self.look_ahead)):
+            row = len(rhs)
+            entries += ((row, 2 * c, -nk[0]), (row, 2 * c + 1, -nk[1]))
+            rhs.append(gamma * hk)
+        caps = (self.max_linear, self.max_angular * self.look_ahead)
+        for c, k in enumerate(col):
+            e = (math.cos(theta[k]), math.sin(theta[k]))
+            for vec, cap in ((e, caps[0]), ((-e[1], e[0]), caps[1])):
                 for sign in (1.0, -1.0):
-                    row = np.zeros(m)
-                    row[2 * c:2 * c + 2] = sign * vec
-                    rows.append(row)
+                    row = len(rhs)
+                    entries += ((row, 2 * c, sign * vec[0]), (row, 2 * c + 1, sign * vec[1]))
                     rhs.append(cap)
-        return np.array(rows).reshape(-1, m), np.array(rhs)
+        g = np.zeros((len(rhs), m))
+        if entries:
+            r_, c_, v_ = zip(*entries)
+            g[r_, c_] = v_
+        return g, np.array(rhs, float)
 
     def safe(self, points, u, pairs, hp, widx, wn, hw):
         """True when velocities u already keep every barrier condition (caps not checked)."""

@@ -49,24 +49,32 @@ def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=
     """
     if bias == 0.0 or not len(pairs):
         return u_hat
-    turning = np.zeros(len(points), bool) if v is None else np.asarray(v, float) <= 0.0
-    heading = None if theta is None else np.column_stack((np.cos(theta), np.sin(theta)))
-    speed = np.hypot(u_hat[:, 0], u_hat[:, 1])
-    u = u_hat.copy()
-    near = h < (point_distance + bias_range) ** 2 - point_distance ** 2
-    for (i, j), hij in zip(pairs[near], h[near]):
-        d = points[j] - points[i]
-        r = math.hypot(*d)
+    # scalars: a handful of near pairs per call, where numpy's cost per call on arrays of two
+    # was most of the time (the per-robot filter calls this at every command)
+    h = np.asarray(h, float)
+    near = np.flatnonzero(h < (point_distance + bias_range) ** 2 - point_distance ** 2)
+    if not len(near):
+        return u_hat
+    turning = [False] * len(points) if v is None else (np.asarray(v, float) <= 0.0).tolist()
+    pts, uh = np.asarray(points, float).tolist(), np.asarray(u_hat, float).tolist()
+    th = None if theta is None else np.asarray(theta, float)
+    u = np.array(u_hat, float)
+    for i, j in np.asarray(pairs, int)[near].tolist():
+        dx, dy = pts[j][0] - pts[i][0], pts[j][1] - pts[i][1]
+        r = math.hypot(dx, dy)
         if r < 1e-9:
             continue
-        n = d / r
+        nx, ny = dx / r, dy / r
         closeness = min(1.0, (point_distance + bias_range - r) / bias_range)
-        for k, nk in ((i, n), (j, -n)):
-            approach = float(u_hat[k] @ nk)
-            if turning[k] and heading is not None:
-                approach = max(approach, speed[k] * float(heading[k] @ nk))
+        for k, sx, sy in ((i, nx, ny), (j, -nx, -ny)):
+            approach = uh[k][0] * sx + uh[k][1] * sy
+            if turning[k] and th is not None:
+                speed = math.hypot(uh[k][0], uh[k][1])
+                approach = max(approach, speed * (math.cos(th[k]) * sx + math.sin(th[k]) * sy))
             if approach > 0.0:
-                u[k] += bias * closeness * approach * np.array([nk[1], -nk[0]])
+                gain = bias * closeness * approach
+                u[k, 0] += gain * sy
+                u[k, 1] -= gain * sx
     return u
 
 

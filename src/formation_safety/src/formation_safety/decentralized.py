@@ -120,7 +120,9 @@ class RobotFilter(Barriers):
         escaping = self.escape.escapes(points, u_hat, active, now, ids)
         pairs, hp = self.neighbour_barriers(points, extra)
         widx, wn, hw = self.wall_barriers(points[:1])
-        v_nom = np.where(escaping, 1.0, np.r_[wanted[0], np.zeros(n - 1)])
+        v_nom = np.zeros(n)
+        v_nom[0] = wanted[0]
+        v_nom[escaping] = 1.0
         u_nom = right_bias(points, u_hat, pairs, hp, self.point_distance, self.bias, self.bias_range, theta, v_nom)
         shares = np.where(stale, 1.0, COOPERATING)
         g, b = self.constraints(points, theta, [0], np.zeros((n, 2)), pairs, hp, widx, wn, hw, shares)
@@ -153,7 +155,8 @@ class RobotFilter(Barriers):
         computed with the same arithmetic as the full path (the same floats), without building
         the QP. None when a wall or a cap may act (the full path decides). Most calls of a
         spread-out team are these (87 % in series 1): 77 us a call on average there, against
-        237 us with the full path (numpy's overhead on arrays of one; doc/pacing.md)."""
+        237 us with the full path (numpy's overhead on arrays of one; doc/pacing.md, 2026-12-19;
+        the full path has been made cheaper since: bench/robot_filter.md)."""
         c, s = np.cos(me[2]), np.sin(me[2])
         l = self.look_ahead
         if self.world is not None:

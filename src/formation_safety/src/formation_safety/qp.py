@@ -2,6 +2,8 @@
 (the central filter's solver) or scipy's SLSQP (a second opinion, and the cost comparison of
 bench/safety.py), and ``nearest_2d``, the exact solution of the per-robot filter's QP in its two
 variables (no iterations: the nearest of a handful of candidate points). ROS-free."""
+import math
+
 import numpy as np
 
 
@@ -54,31 +56,49 @@ def nearest_2d(u0, g, b, tol=1e-9):
 
     The optimum of a strictly convex QP in two variables has 0, 1 or 2 independent active
     constraints: it is ``u0`` itself, the projection of ``u0`` onto one constraint's line, or
-    the crossing of two lines. Every such candidate is computed at once (m projections,
-    m (m - 1) / 2 crossings) and the nearest feasible one is the optimum. A row is met within
-    ``tol`` times its scale. No iterations, so no iteration limit: cvxopt's interior point
-    stopped 'unknown' on two robots by a wall (see solve_cvxopt), and costs far more per call
-    (doc/measurements.md has the side-by-side figures)."""
+    the crossing of two lines; and when ``u0`` is infeasible, one of the constraints whose
+    multiplier is positive there is one that ``u0`` violates (otherwise ``u0`` would meet the
+    problem of those constraints alone, whose optimum the point is). So the candidates are the
+    projections onto the violated rows and the crossings of a violated row with any other (v
+    violated rows of m: v + v (m - 1) - v (v - 1) / 2 points, against m + m (m - 1) / 2 for
+    every pair), all computed at once, and the nearest feasible one is the optimum. A row is
+    met within ``tol`` times its scale. No iterations, so no iteration limit: cvxopt's interior
+    point stopped 'unknown' on two robots by a wall (see solve_cvxopt), and costs far more per
+    call (doc/measurements.md has the side-by-side figures)."""
     u0 = np.asarray(u0, float).reshape(2)
-    g = np.asarray(g, float).reshape(-1, 2)
-    b = np.asarray(b, float).reshape(-1)
-    if len(b) == 0 or (g @ u0 <= b + tol * (1.0 + np.abs(b))).all():
+    ux, uy = float(u0[0]), float(u0[1])
+    # scalars: a handful of rows (the caps, a wall or two, the neighbours in range), where
+    # numpy's cost per call on arrays this small was most of the time
+    rows = [(gx, gy, bb) for (gx, gy), bb in zip(np.asarray(g, float).reshape(-1, 2).tolist(),
+                                                  np.asarray(b, float).reshape(-1).tolist())]
+    viol = [gx * ux + gy * uy > bb + tol * (1.0 + abs(bb)) for gx, gy, bb in rows]
+    if not any(viol):
         return u0.copy()
-    n2 = (g * g).sum(axis=1)
-    zero = n2 <= 1e-24
-    if (b[zero] < -tol).any():                # 0 <= b with b < 0: no point at all
-        return None
-    g, b, n2 = g[~zero], b[~zero], n2[~zero]
-    proj = u0 - ((g @ u0 - b) / n2)[:, None] * g
-    i, j = np.triu_indices(len(b), 1)
-    det = g[i, 0] * g[j, 1] - g[i, 1] * g[j, 0]
-    ok = np.abs(det) > 1e-12 * np.sqrt(n2[i] * n2[j])
-    i, j, det = i[ok], j[ok], det[ok]
-    cross = np.column_stack(((b[i] * g[j, 1] - b[j] * g[i, 1]) / det, (g[i, 0] * b[j] - g[j, 0] * b[i]) / det))
-    cand = np.vstack((proj, cross))
-    scale = 1.0 + np.abs(b)[None, :] + np.sqrt(n2)[None, :] * np.abs(cand).max(axis=1, keepdims=True)
-    feasible = (cand @ g.T - b[None, :] <= tol * scale).all(axis=1)
-    if not feasible.any():
-        return None
-    cand = cand[feasible]
-    return cand[np.argmin(((cand - u0) ** 2).sum(axis=1))]
+    kept, kept_viol = [], []
+    for (gx, gy, bb), bad in zip(rows, viol):
+        n2 = gx * gx + gy * gy
+        if n2 <= 1e-24:
+            if bb < -tol:                    # 0 <= b with b < 0: no point at all
+                return None
+            continue
+        kept.append((gx, gy, bb, n2))
+        kept_viol.append(bad)
+    cand = []
+    for a, (ga, ha, ba, na) in enumerate(kept):
+        if not kept_viol[a]:
+            continue
+        t = (ga * ux + ha * uy - ba) / na
+        cand.append((ux - t * ga, uy - t * ha))
+        for c, (gc, hc, bc, nc) in enumerate(kept):
+            if c == a or (kept_viol[c] and c < a):
+                continue
+            (gi, hi, bi, ni), (gj, hj, bj, nj) = (kept[a], kept[c]) if a < c else (kept[c], kept[a])
+            det = gi * hj - hi * gj
+            if abs(det) > 1e-12 * math.sqrt(ni * nj):
+                cand.append(((bi * hj - bj * hi) / det, (gi * bj - gj * bi) / det))
+    # the nearest feasible candidate: by distance, the first that meets every row
+    for _, x, y in sorted(((x - ux) ** 2 + (y - uy) ** 2, x, y) for x, y in cand):
+        big = max(abs(x), abs(y))
+        if all(gx * x + gy * y - bb <= tol * (1.0 + abs(bb) + math.sqrt(n2) * big) for gx, gy, bb, n2 in kept):
+            return np.array([x, y])
+    return None

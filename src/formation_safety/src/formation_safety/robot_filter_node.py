@@ -34,6 +34,7 @@ import sys
 import threading
 import time
 
+import numpy as np
 import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from std_msgs.msg import Bool, Float64
@@ -56,12 +57,17 @@ class TeamCache:
     deserialisations of every message). A robot missing from one message stays where it was last
     seen, with its old stamp."""
 
-    def __init__(self, topic='team_poses', frame_id='world', label='safety_filter'):
+    def __init__(self, topic='team_poses', frame_id='world', label='safety_filter', subscribe=True):
         self.frame_id, self.label = frame_id.lstrip('/'), label
         self.lock = threading.Lock()
-        self.poses = {}                    # name -> (x, y, theta, stamp s)
+        # every robot seen: its row in ``table`` (x, y, theta, stamp s), rows in the order first
+        # seen. An array, not a dict: each of a hundred filters takes every other robot's row at
+        # each of its commands, and a list of tuples turned into an array there was a tenth of
+        # robot_nodes' time at 100 turtles (py-spy, 2026-12-24)
+        self.index = {}
+        self.table = np.zeros((0, 4))
         self._next_warn = 0.0
-        self.sub = rospy.Subscriber(topic, TeamPoses, self.on_team, queue_size=1)
+        self.sub = rospy.Subscriber(topic, TeamPoses, self.on_team, queue_size=1) if subscribe else None
 
     def on_team(self, msg):
         if msg.header.frame_id.lstrip('/') != self.frame_id or not (len(msg.names) == len(msg.poses) == len(msg.stamps)):
@@ -70,15 +76,34 @@ class TeamCache:
                 rospy.logwarn('%s: ignoring a team_poses in frame %r, or with %d names, %d poses and %d stamps'
                               % (self.label, msg.header.frame_id, len(msg.names), len(msg.poses), len(msg.stamps)))
             return
-        team = {name: (p.x, p.y, p.theta, t.to_sec()) for name, p, t in zip(msg.names, msg.poses, msg.stamps)
-                if math.isfinite(p.x) and math.isfinite(p.y) and math.isfinite(p.theta)}
+        team = [(name, (p.x, p.y, p.theta, t.to_sec())) for name, p, t in zip(msg.names, msg.poses, msg.stamps)
+                if math.isfinite(p.x) and math.isfinite(p.y) and math.isfinite(p.theta)]
         with self.lock:
-            self.poses.update(team)
+            table = self.table
+            new = [name for name, _ in team if name not in self.index]
+            if new:
+                for name in new:
+                    self.index.setdefault(name, len(self.index))
+                table = np.vstack((table, np.zeros((len(self.index) - len(table), 4))))
+            else:
+                table = table.copy()         # a filter may still be reading the old one
+            if team:
+                table[[self.index[name] for name, _ in team]] = [row for _, row in team]
+            self.table = table
+
+    @property
+    def poses(self):
+        """{name: (x, y, theta, stamp s)} of every robot seen."""
+        with self.lock:
+            return {name: tuple(self.table[k].tolist()) for name, k in self.index.items()}
 
     def others(self, name, now):
-        """[(x, y, theta, age s)] of every robot but ``name``."""
+        """(k, 4) array of (x, y, theta, age s) of every robot but ``name``."""
         with self.lock:
-            return [(x, y, th, max(0.0, now - t)) for n, (x, y, th, t) in self.poses.items() if n != name]
+            table, k = self.table, self.index.get(name)
+        out = table.copy() if k is None else np.delete(table, k, axis=0)
+        out[:, 3] = np.maximum(0.0, now - out[:, 3])
+        return out
 
 
 class RobotFilterNode:

@@ -11,14 +11,20 @@ import numpy as np
 def look_ahead_points(poses, l):
     """(n, 2) points a distance l ahead of poses (n, 3) = (x, y, theta)."""
     poses = np.asarray(poses, float).reshape(-1, 3)
-    return poses[:, :2] + l * np.column_stack((np.cos(poses[:, 2]), np.sin(poses[:, 2])))
+    out = np.empty((len(poses), 2))
+    out[:, 0] = poses[:, 0] + l * np.cos(poses[:, 2])
+    out[:, 1] = poses[:, 1] + l * np.sin(poses[:, 2])
+    return out
 
 
 def to_point_velocity(theta, v, w, l):
     """Velocity (n, 2) of the look-ahead points of unicycles doing (v, w)."""
     theta, v, w = (np.asarray(a, float) for a in (theta, v, w))
     c, s = np.cos(theta), np.sin(theta)
-    return np.column_stack((v * c - w * l * s, v * s + w * l * c))
+    out = np.empty((max(c.size, v.size, w.size), 2))
+    out[:, 0] = v * c - w * l * s
+    out[:, 1] = v * s + w * l * c
+    return out
 
 
 def to_unicycle(theta, u, l):
