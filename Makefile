@@ -40,13 +40,16 @@ lint: deps
 	catkin_lint -W2 --strict --explain --offline $(PKGDIRS)
 	$(PY) -m pyflakes $(PYSRC)
 
-# catkin_make run_tests exits 0 even when tests fail: catkin_test_results is the gate.
+# catkin_make run_tests exits 0 even when tests fail: catkin_test_results is the gate; it counts
+# a rostest whose launch died before its test node reported (an empty result) as passed:
+# tools/check_test_results.py fails on that.
 rostest: build
 	rm -rf build/test_results/[!u]*
 	$(ROSENV); catkin_make --source . --build build -DPYTHON_EXECUTABLE=$(PY) run_tests -j$(JOBS) >build/run_tests.log 2>&1 \
 	  || { tail -n 40 build/run_tests.log; exit 1; }
 	$(ROSENV); catkin_test_results --verbose build/test_results | tail -n 60; \
 	  catkin_test_results build/test_results
+	$(PY) tools/check_test_results.py build/test_results
 
 test: lint unit rostest
 

@@ -21,6 +21,7 @@
   <arg name="jitter" default="0.0" doc="distributed: each agent period is 1/rate times U(1 - jitter, 1 + jitter)"/>
   <arg name="robots" default="true" doc="false: no robot-side nodes (each robot runs robot.launch itself, distributed)"/>
   <arg name="one_process" default="false" doc="every agent pose_conv and first_turn_then_move in one process (robot_nodes)"/>
+  <arg name="robot_processes" default="1" doc="one_process:=true: the agents' robot-side nodes in this many processes (robot_nodes, robot_nodes_2, ...; the agents split in order into groups as equal as can be), for a large team on several cores"/>
   <arg name="rviz" default="false" doc="rviz with rviz/formation.rviz and the formation_markers node"/>
   <arg name="localization" default="" doc="sim:=none, a lab: each robot's localization, a geometry_msgs/PoseStamped topic with {agent} for the robot's name (motion capture: /vrpn_client_node/{agent}/pose), relayed to robot_pose in place of pose_conv; empty: pose_conv turns the turtlesim-like pose into robot_pose"/>
   <arg name="base_cmd_vel" default="cmd_vel" doc="each robot's base velocity topic, relative to its namespace (a TurtleBot 2: mobile_base/commands/velocity): the last layer's output"/>

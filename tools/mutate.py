@@ -35,6 +35,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_test_results  # noqa: E402  (tools/, beside this file)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = '/usr/bin/python3'
 PYTEST = [PY, '-m', 'pytest', '-x', '-q', '-p', 'no:cacheprovider']
@@ -169,8 +172,8 @@ MUTANTS = [
            "extra = np.where(stale, self.max_linear * others[:, 3], 0.0)",
            [T_DEC], 'the ages of fresh poses (a loaded machine, a motion-capture frame) are not accounted for'),
     mutant('qp2d_no_crossings', 'src/formation_safety/src/formation_safety/qp.py',
-           "                cand.append(((bi * hj - bj * hi) / det, (gi * bj - gj * bi) / det))",
-           "                pass",
+           "                    cross.append((d, x, y))",
+           "                    pass",
            [T_DEC], "the per-robot QP looks only at single constraints' lines, not at their crossings (a corner)"),
     mutant('dec_stale_own_pose_drives', DEC,
            'if pose_age > self.pose_timeout:',
@@ -279,6 +282,12 @@ MUTANTS = [
            ['rostest:formation_bringup launch_errors.test'],
            'the launch files do not give the formation node the filter\'s safety distance: a formation '
            'the filter can never let the robots hold starts, and runs for ever'),
+    mutant('launch_robot_processes_one_name', 'src/formation_bringup/launch/robot_nodes.launch',
+           '<node pkg="formation_bringup" type="robot_nodes" name="$(arg name)"',
+           '<node pkg="formation_bringup" type="robot_nodes" name="robot_nodes"',
+           ['rostest:formation_bringup robot_names.test one_process:=true safety:=true robot_processes:=2'],
+           'robot_processes:=2 starts both robot_nodes processes under one name: the second replaces '
+           'the first, and half of the robots have no controller'),
     mutant('conf_slots_spacing_unchecked', CONF,
            '    if d < safety_distance - 1e-9:\n',
            '    if False:\n',
@@ -422,7 +431,16 @@ def run_tests(tests, log):
     not run)."""
     for cmd in commands(tests):
         timeout = ROSTEST_TIMEOUT if cmd[0] == 'rostest' else TIMEOUT
+        started = time.time()
         outcome = run(cmd, timeout, log)
+        if outcome == 'pass' and cmd[0] == 'rostest':
+            # rostest exits 0 when the launch died before its test node reported (an empty
+            # result file, "TESTS: 0"): that is a failure, as `make rostest` counts it
+            empty = check_test_results.problems([RESULTS], since=started - 1.0)
+            if empty:
+                with open(log, 'a') as out:
+                    out.writelines('check_test_results: %s: %s\n' % p for p in empty)
+                outcome = 'fail'
         if outcome != 'pass':
             return outcome
     return 'pass'

@@ -43,6 +43,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_names.test ARGS one_process:=false)
   add_rostest(test/robot_names.test ARGS one_process:=true)
   add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
+  add_rostest(test/robot_names.test ARGS one_process:=true safety:=true robot_processes:=2)
   add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced
   # the safety filter, per robot by default: a head-on pair and an eight-turtle swap keep 0.5 m
   # between centres and reach the swapped formation; series 1 from a start that comes 0.17 m

@@ -14,7 +14,8 @@
   <arg name="localization" default=""/>   <!-- as agent.launch's: set, no pose_conv is hosted (agent.launch relays the localization to robot_pose) -->
   <arg name="base_cmd_vel" default="cmd_vel"/>   <!-- as agent.launch's: the bases' velocity topic -->
   <arg name="tick" default=""/>   <!-- shared | per_agent (formation_bringup.robot_nodes); empty: leave ~tick as it is (shared) -->
-  <node pkg="formation_bringup" type="robot_nodes" name="robot_nodes" respawn="$(arg respawn)">
+  <arg name="name" default="robot_nodes"/>   <!-- the node's name: robot_nodes, or robot_nodes_2, ... with robot_processes:=N -->
+  <node pkg="formation_bringup" type="robot_nodes" name="$(arg name)" respawn="$(arg respawn)">
     <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
     <rosparam if="$(arg lossy)" param="pose_conv_remap">{robot_pose: robot_pose_sent}</rosparam>
     <rosparam if="$(arg any_safety)" param="first_turn_then_move_remap">{cmd_vel: cmd_vel_wanted}</rosparam>

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest: every agent's robot-side topics, services and parameters have the same names with
-one_process:=true (one robot_nodes process) as with separate pose_conv and first_turn_then_move
+one_process:=true (one robot_nodes process, or two with robot_processes:=2, each agent's in
+the one that hosts it) as with separate pose_conv and first_turn_then_move
 nodes, agent.launch's remaps (lossy:=true, safety:=true) included (but for the robot_pose that
 robot_nodes hands to the controller in-process: see expected()); each agent's parameters are read where the separate nodes read theirs (turtle2's lower
 speed cap holds for turtle2 only), and set_enabled pauses one agent only."""
@@ -20,6 +21,10 @@ from headless_turtlesim.kinematics import WORLD
 from formation_common.processes import run
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
+# the process that hosts each agent's robot side with one_process:=true and robot_processes:=N:
+# the agents in order, split as equally as can be, the first process keeping robot_nodes' name
+HOSTS = {1: dict.fromkeys(AGENTS, '/robot_nodes'),
+         2: {'turtle0': '/robot_nodes', 'turtle1': '/robot_nodes', 'turtle2': '/robot_nodes_2', 'turtle3': '/robot_nodes_2'}}
 
 
 def expected(lossy, safety, handed_over=False, one_process=False):
@@ -45,9 +50,9 @@ def expected(lossy, safety, handed_over=False, one_process=False):
 SEPARATE = ('pose_conv', 'first_turn_then_move', 'safety_filter')   # the robot side's separate nodes
 
 
-def robot_side(node, agent, one_process):
+def robot_side(node, agent, one_process, processes=1):
     if one_process:
-        return node == '/robot_nodes'
+        return node == HOSTS[processes][agent]
     return node in ['/%s/%s' % (agent, n) for n in SEPARATE]
 
 
@@ -55,6 +60,7 @@ class RobotNames(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.one_process = rospy.get_param('~one_process')
+        cls.processes = rospy.get_param('~robot_processes', 1)
         lossy = rospy.get_param('~lossy')
         cls.safety = rospy.get_param('~safety')   # true: each robot's own filter (safety:=robot)
         cls.expected = expected(lossy, cls.safety, cls.one_process and not lossy, cls.one_process)
@@ -85,7 +91,7 @@ class RobotNames(unittest.TestCase):
                         # every rospy node offers ~get_loggers and ~set_logger_level: those of
                         # separate nodes are not the robot nodes' interface (robot_nodes has its own)
                         if name.startswith(prefix) and not name.endswith(('/get_loggers', '/set_logger_level')):
-                            mine = [n for n in nodes if robot_side(n, a, self.one_process)]
+                            mine = [n for n in nodes if robot_side(n, a, self.one_process, self.processes)]
                             holders.update(mine)
                             if mine:
                                 got[a].add((role, name[len(prefix):]))
@@ -97,7 +103,7 @@ class RobotNames(unittest.TestCase):
         got, holders = self.state()
         for a in AGENTS:
             self.assertEqual(got[a], self.expected, a)
-        expected_holders = ({'/robot_nodes'} if self.one_process else
+        expected_holders = (set(HOSTS[self.processes].values()) if self.one_process else
                             {'/%s/%s' % (a, n) for a in AGENTS for n in SEPARATE[:3 if self.safety else 2]})
         self.assertEqual(holders, expected_holders)
         # and, one process or not, nothing else of the robot side is registered
@@ -108,8 +114,9 @@ class RobotNames(unittest.TestCase):
         separate = {n for n in all_nodes if n.endswith(tuple('/' + s for s in SEPARATE))}
         self.assertEqual(separate, set() if self.one_process else expected_holders)
         self.assertEqual('/robot_nodes' in all_nodes, self.one_process)
+        self.assertEqual('/robot_nodes_2' in all_nodes, self.one_process and self.processes == 2)
         tf_pubs = [nodes for name, nodes in self.master.getSystemState()[0] if name == '/tf']
-        tf_expected = {'/robot_nodes'} if self.one_process else {'/%s/pose_conv' % a for a in AGENTS}
+        tf_expected = set(HOSTS[self.processes].values()) if self.one_process else {'/%s/pose_conv' % a for a in AGENTS}
         self.assertTrue(tf_pubs and tf_expected <= set(tf_pubs[0]), 'every pose_conv publishes /tf')
         # without respawn:=true, spawn_agents does not watch for a simulator restart, so it takes
         # no robot_pose (every agent's at full rate, otherwise)

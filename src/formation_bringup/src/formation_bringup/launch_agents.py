@@ -9,7 +9,9 @@ Usage (from a launch file): launch_agents [--sim headless|turtlesim|none] CONFIG
 each name:=value is passed on to every agent.launch include (``workspace:=`` replaced by the
 config's own workspace when it has one);
 one_process:=true also includes robot_nodes.launch once: one process for every agent's
-pose_conv and first_turn_then_move. --sim, safety:= and base:= are checked here, so that a
+pose_conv and first_turn_then_move; with robot_processes:=N too (default 1), N times, the
+agents split in order into N groups as equal as can be (nodes robot_nodes, robot_nodes_2, ...):
+a large team's robot side on several cores (robot_processes is not passed to agent.launch). --sim, safety:= and base:= are checked here, so that a
 launch file given an unknown simulator, safety mode or base stops at once with a message saying so.
 """
 import json
@@ -51,6 +53,29 @@ ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel'
 AGENT_FIELD = '{agent}'
 
 
+def robot_processes(value, agents):
+    """The number of robot_nodes processes from robot_processes:=VALUE, or a message naming the
+    problem (a whole number from 1 to the number of agents)."""
+    try:
+        k = int(str(value).strip())
+    except ValueError:
+        return None, 'robot_processes:=%s is not a whole number' % value
+    if not 1 <= k <= len(agents):
+        return None, 'robot_processes:=%d must be from 1 to the %d agents' % (k, len(agents))
+    return k, None
+
+
+def split(agents, k):
+    """``agents`` in order in ``k`` groups whose sizes differ by at most one."""
+    q, r = divmod(len(agents), k)
+    out, at = [], 0
+    for g in range(k):
+        size = q + (1 if g < r else 0)
+        out.append(list(agents[at:at + size]))
+        at += size
+    return out
+
+
 def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, per_agent=None):
     """A launch file that includes ``agent_launch`` once per agent with ``agent:=<name>`` and the
     given extra (name, value) args; ``per_agent`` {name: [(arg, value), ...]} adds args of one
@@ -60,6 +85,8 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
     pose_conv or controller of its own. ``{agent}`` in an arg's value becomes each agent's name
     (AGENT_FIELD: one localization topic per robot from one pattern)."""
     args = list(args)
+    processes = dict(args).get('robot_processes', '1')
+    args = [(k, v) for k, v in args if k != 'robot_processes']   # robot_nodes.launch's, not agent.launch's
     lines = ['<launch>']
     for name in agents:
         lines.append('  <include file=%s>' % quoteattr(agent_launch))
@@ -70,12 +97,18 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
     if _true(dict(args).get('one_process', 'false')):
         if robot_nodes_launch is None:
             raise ValueError('one_process:=true needs the robot_nodes launch file')
-        lines.append('  <include file=%s>' % quoteattr(robot_nodes_launch))
-        lines.append('    <arg name="agents" value=%s/>' % quoteattr(json.dumps(list(agents))))
-        for k, v in args:
-            if k in ROBOT_NODES_ARGS:
-                lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
-        lines.append('  </include>')
+        count, problem = robot_processes(processes, agents)
+        if problem:
+            raise ValueError(problem)
+        for g, group in enumerate(split(agents, count)):
+            lines.append('  <include file=%s>' % quoteattr(robot_nodes_launch))
+            lines.append('    <arg name="agents" value=%s/>' % quoteattr(json.dumps(group)))
+            if g:
+                lines.append('    <arg name="name" value="robot_nodes_%d"/>' % (g + 1))
+            for k, v in args:
+                if k in ROBOT_NODES_ARGS:
+                    lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+            lines.append('  </include>')
     lines.append('</launch>')
     return '\n'.join(lines) + '\n'
 
@@ -117,6 +150,10 @@ def main(argv=None):
     safety = dict(args).get('safety', 'false')
     if safety.lower() not in SAFETY:
         sys.stderr.write('launch_agents: unknown safety:=%s (known: robot, central, false; true is robot)\n' % safety)
+        sys.exit(2)
+    problem = robot_processes(dict(args).get('robot_processes', '1'), agents)[1]
+    if problem:
+        sys.stderr.write('launch_agents: %s\n' % problem)
         sys.exit(2)
     base = dict(args).get('base', 'ideal')
     bases = base_profiles()

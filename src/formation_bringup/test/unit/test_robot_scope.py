@@ -76,6 +76,29 @@ def test_agents_launch_one_process_adds_robot_nodes_once():
         agents_launch_xml(['turtle0'], 'agent.launch', [('one_process', 'True')])
 
 
+def test_robot_processes_split_the_agents_in_order_over_named_robot_nodes():
+    agents = ['turtle%d' % k for k in range(7)]
+    args = [('safety', 'robot'), ('one_process', 'true'), ('robot_processes', '3')]
+    got = includes(agents_launch_xml(agents, 'agent.launch', args, 'robot_nodes.launch'))
+    assert [f for f, _ in got] == ['agent.launch'] * 7 + ['robot_nodes.launch'] * 3
+    assert all('robot_processes' not in a for _, a in got[:7])          # agent.launch has no such arg
+    groups = [json.loads(a.pop('agents')) for _, a in got[7:]]
+    assert groups == [agents[:3], agents[3:5], agents[5:]]
+    assert [a.get('name') for _, a in got[7:]] == [None, 'robot_nodes_2', 'robot_nodes_3']   # the first keeps robot_nodes
+    assert all(a['safety'] == 'robot' for _, a in got[7:])
+    # one process, the default: robot_nodes once, with every agent
+    one = includes(agents_launch_xml(agents, 'agent.launch', args[:2], 'robot_nodes.launch'))
+    assert len(one) == 8 and json.loads(one[7][1]['agents']) == agents and 'name' not in one[7][1]
+
+
+@pytest.mark.parametrize('value, words', [('0', 'from 1 to the 2 agents'), ('3', 'from 1 to the 2 agents'),
+                                          ('two', 'not a whole number'), ('1.5', 'not a whole number')])
+def test_bad_robot_processes_refused(value, words):
+    with pytest.raises(ValueError, match=words):
+        agents_launch_xml(['a', 'b'], 'agent.launch', [('one_process', 'true'), ('robot_processes', value)],
+                          'robot_nodes.launch')
+
+
 def test_agents_launch_xml_includes_each_agent_once():
     xml = agents_launch_xml(['turtle0', 'robot_b'], '/x/agent.launch', [('lossy', 'true')])
     assert xml.count('<include file="/x/agent.launch">') == 2

@@ -37,7 +37,7 @@ def held_still(wanted_speed, speed, min_speed=HELD_MIN_SPEED, fraction=HELD_FRAC
     return (wanted_speed > min_speed) & (speed < fraction * wanted_speed)
 
 
-def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=None, v=None):
+def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=None, v=None, robots=None):
     """Wanted point velocities with the deadlock-breaking right turn near neighbours.
 
     A robot turning in place (wanted v <= 0, given ``theta`` and ``v``) while it faces a
@@ -46,6 +46,9 @@ def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=
     behind the neighbour turns back toward it as fast as the bias turns it away, and the two
     robots stay facing each other for ever (a livelock the Blocked monitor cannot see, since
     the robot keeps turning).
+
+    ``robots``: the indices whose velocity is wanted (default every one); the per-robot filter
+    asks for its own only (its neighbours' rows are theirs to bias).
     """
     if bias == 0.0 or not len(pairs):
         return u_hat
@@ -67,6 +70,8 @@ def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=
         nx, ny = dx / r, dy / r
         closeness = min(1.0, (point_distance + bias_range - r) / bias_range)
         for k, sx, sy in ((i, nx, ny), (j, -nx, -ny)):
+            if robots is not None and k not in robots:
+                continue
             approach = uh[k][0] * sx + uh[k][1] * sy
             if turning[k] and th is not None:
                 speed = math.hypot(uh[k][0], uh[k][1])

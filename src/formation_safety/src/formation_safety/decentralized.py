@@ -107,7 +107,8 @@ class RobotFilter(Barriers):
             alone = self._alone(me, wanted, now, closest)
             if alone is not None:
                 return alone
-        poses = np.vstack((me, others[:, :3]))
+        poses = np.empty((len(others) + 1, 3))
+        poses[0], poses[1:] = me, others[:, :3]
         theta = poses[:, 2]
         points = look_ahead_points(poses, self.look_ahead)
         n = len(poses)
@@ -123,7 +124,8 @@ class RobotFilter(Barriers):
         v_nom = np.zeros(n)
         v_nom[0] = wanted[0]
         v_nom[escaping] = 1.0
-        u_nom = right_bias(points, u_hat, pairs, hp, self.point_distance, self.bias, self.bias_range, theta, v_nom)
+        u_nom = right_bias(points, u_hat, pairs, hp, self.point_distance, self.bias, self.bias_range, theta, v_nom,
+                           robots=(0,))
         shares = np.where(stale, 1.0, COOPERATING)
         g, b = self.constraints(points, theta, [0], np.zeros((n, 2)), pairs, hp, widx, wn, hw, shares)
         u, stopped, solved = u_nom[0], False, False

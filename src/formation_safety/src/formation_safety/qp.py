@@ -61,8 +61,10 @@ def nearest_2d(u0, g, b, tol=1e-9):
     problem of those constraints alone, whose optimum the point is). So the candidates are the
     projections onto the violated rows and the crossings of a violated row with any other (v
     violated rows of m: v + v (m - 1) - v (v - 1) / 2 points, against m + m (m - 1) / 2 for
-    every pair), all computed at once, and the nearest feasible one is the optimum. A row is
-    met within ``tol`` times its scale. No iterations, so no iteration limit: cvxopt's interior
+    every pair), and the nearest feasible one is the optimum: the projections are tried first,
+    nearest first, and then only the crossings nearer than the best so far (a crossing is at
+    least as far from ``u0`` as each of its two lines). A row is met within ``tol`` times its
+    scale. No iterations, so no iteration limit: cvxopt's interior
     point stopped 'unknown' on two robots by a wall (see solve_cvxopt), and costs far more per
     call (doc/measurements.md has the side-by-side figures)."""
     u0 = np.asarray(u0, float).reshape(2)
@@ -83,22 +85,42 @@ def nearest_2d(u0, g, b, tol=1e-9):
             continue
         kept.append((gx, gy, bb, n2))
         kept_viol.append(bad)
-    cand = []
+    # the nearest feasible candidate: first the projections, by distance; then only the crossings
+    # that can be nearer than the best found (a crossing is on both its lines, so it is at least
+    # as far from u0 as either line is)
+    line = [abs(gx * ux + gy * uy - bb) / math.sqrt(n2) for gx, gy, bb, n2 in kept]
+    best, best_d = None, math.inf
+    proj = []
     for a, (ga, ha, ba, na) in enumerate(kept):
-        if not kept_viol[a]:
+        if kept_viol[a]:
+            t = (ga * ux + ha * uy - ba) / na
+            proj.append((line[a] ** 2, ux - t * ga, uy - t * ha))
+    for d, x, y in sorted(proj):
+        if _meets(kept, x, y, tol):
+            best, best_d = (x, y), d
+            break
+    cross = []
+    for a in range(len(kept)):
+        if not kept_viol[a] or line[a] ** 2 >= best_d:
             continue
-        t = (ga * ux + ha * uy - ba) / na
-        cand.append((ux - t * ga, uy - t * ha))
-        for c, (gc, hc, bc, nc) in enumerate(kept):
-            if c == a or (kept_viol[c] and c < a):
+        for c in range(len(kept)):
+            if c == a or (kept_viol[c] and c < a) or line[c] ** 2 >= best_d:
                 continue
             (gi, hi, bi, ni), (gj, hj, bj, nj) = (kept[a], kept[c]) if a < c else (kept[c], kept[a])
             det = gi * hj - hi * gj
             if abs(det) > 1e-12 * math.sqrt(ni * nj):
-                cand.append(((bi * hj - bj * hi) / det, (gi * bj - gj * bi) / det))
-    # the nearest feasible candidate: by distance, the first that meets every row
-    for _, x, y in sorted(((x - ux) ** 2 + (y - uy) ** 2, x, y) for x, y in cand):
-        big = max(abs(x), abs(y))
-        if all(gx * x + gy * y - bb <= tol * (1.0 + abs(bb) + math.sqrt(n2) * big) for gx, gy, bb, n2 in kept):
-            return np.array([x, y])
-    return None
+                x, y = (bi * hj - bj * hi) / det, (gi * bj - gj * bi) / det
+                d = (x - ux) ** 2 + (y - uy) ** 2
+                if d < best_d:
+                    cross.append((d, x, y))
+    for d, x, y in sorted(cross):
+        if _meets(kept, x, y, tol):
+            best = (x, y)
+            break
+    return None if best is None else np.array(best)
+
+
+def _meets(rows, x, y, tol):
+    """Whether (x, y) meets every row (gx, gy, b, |g|^2) within ``tol`` times its scale."""
+    big = max(abs(x), abs(y))
+    return all(gx * x + gy * y - bb <= tol * (1.0 + abs(bb) + math.sqrt(n2) * big) for gx, gy, bb, n2 in rows)
