@@ -288,6 +288,18 @@ MUTANTS = [
            ['rostest:formation_bringup robot_names.test one_process:=true safety:=true robot_processes:=2'],
            'robot_processes:=2 starts both robot_nodes processes under one name: the second replaces '
            'the first, and half of the robots have no controller'),
+    mutant('proc_supervise_no_subreaper', 'src/formation_common/src/formation_common/processes.py',
+           '    become_subreaper()\n    proc = subprocess.Popen',
+           '    proc = subprocess.Popen',
+           ['src/formation_common/test/unit/test_processes.py'],
+           'launch_agents and launch_machines do not take in the nodes their roslaunch leaves running when it '
+           'ends during start-up: orphans of init, they run on without a launch'),
+    mutant('proc_supervise_same_group', 'src/formation_common/src/formation_common/processes.py',
+           'subprocess.Popen(list(args), process_group=0) if',
+           'subprocess.Popen(list(args)) if',
+           ['src/formation_common/test/unit/test_processes.py'],
+           'the supervised roslaunch stays in its parent\'s process group: the signal roslaunch sends that '
+           'group reaches it twice (directly, and once more passed on)'),
     mutant('conf_slots_spacing_unchecked', CONF,
            '    if d < safety_distance - 1e-9:\n',
            '    if False:\n',

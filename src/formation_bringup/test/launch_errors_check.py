@@ -17,7 +17,7 @@ import yaml
 sys.path.insert(0, os.path.join(rospkg.RosPack().get_path('formation_stabilization'), 'test'))
 from bad_configs import default_config  # noqa: E402
 
-from formation_common.processes import free_port, started  # noqa: E402
+from formation_common.processes import free_port, holding_master, kill_all, started  # noqa: E402
 
 
 # The whole launch from `roslaunch` to its end: a master, the parameters, six processes, the
@@ -25,12 +25,16 @@ from formation_common.processes import free_port, started  # noqa: E402
 # beside other test suites (load average 17-28): 7.7-36 s, typically 12-18 s. A launch that
 # does not stop by itself never ends; 120 s (over 3x the loaded machine's 36 s) tells the two apart.
 LIMIT = 120.0
+# A stopped launch's nodes are gone when roslaunch ends (it waits for them); a few seconds more
+# for a process that was already exiting.
+LEFT_GRACE = 5.0
 
 
 def run_launch(case, args, limit=LIMIT):
     """Runs square.launch on a private master until it ends by itself; fails ``case`` if it
     is still running after ``limit`` wall seconds. Returns (output, seconds it took)."""
-    env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % free_port())
+    uri = 'http://127.0.0.1:%d' % free_port()
+    env = dict(os.environ, ROS_MASTER_URI=uri)
     t0 = time.monotonic()
     with tempfile.TemporaryFile('w+') as out:
         with started(['roslaunch', 'formation_stabilization', 'square.launch', 'real_time_factor:=5'] + args,
@@ -42,9 +46,29 @@ def run_launch(case, args, limit=LIMIT):
         out.seek(0)
         text = out.read()
     took = time.monotonic() - t0
+    left = left_behind(uri)
     case.assertLess(took, limit, 'the launch did not end by itself within %.0f s; its output ends with:\n%s'
                     % (limit, text[-3000:]))
+    case.assertEqual(left, [], 'the ended launch left processes of its master running (killed now)')
     return text, took
+
+
+def left_behind(uri, grace=LEFT_GRACE):
+    """The command lines of the processes of the launch on ``uri`` still running ``grace`` s after
+    it ended (an orphaned node: its roslaunch gone, it runs on for ever); they are killed."""
+    deadline = time.monotonic() + grace
+    while holding_master(uri) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    left = holding_master(uri)
+    names = []
+    for pid, _ in sorted(left):
+        try:
+            with open('/proc/%d/cmdline' % pid, 'rb') as f:
+                names.append(f.read().replace(b'\0', b' ').decode(errors='replace').strip())
+        except OSError:
+            pass
+    kill_all(left)
+    return names
 
 
 class LaunchErrors(unittest.TestCase):

@@ -2,8 +2,11 @@
 
 roslaunch XML cannot loop over the configuration's list of agents, so this program reads the
 formation config (YAML), writes a launch file that includes ``agent.launch`` once per agent,
-and replaces itself with ``roslaunch`` on it. roslaunch then owns those nodes: respawn, output
-and a clean stop on Ctrl-C (the parent roslaunch's SIGINT reaches this process).
+and runs ``roslaunch`` on it. roslaunch then owns those nodes: respawn, output and a clean stop
+on Ctrl-C (the parent roslaunch's SIGINT reaches this process, which passes it on). This process
+stays roslaunch's parent (formation_common.processes.supervise) and stops any node roslaunch left
+running when it ended: roslaunch stopped while it is still starting nodes (the formation node
+refusing its configuration at once, or a Ctrl-C during start-up) can leave some without a launch.
 
 Usage (from a launch file): launch_agents [--sim headless|turtlesim|none] CONFIG.yaml [name:=value ...]
 each name:=value is passed on to every agent.launch include (``workspace:=`` replaced by the
@@ -24,6 +27,7 @@ import yaml
 from xml.sax.saxutils import quoteattr
 
 from formation_common import params as checks
+from formation_common.processes import supervise
 from formation_stabilization import config, distributed
 
 SIMULATORS = ('headless', 'turtlesim', 'none')   # none: the robots' own localization and bases
@@ -179,4 +183,4 @@ def main(argv=None):
     # A node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
     # machine) is escalated in seconds, not roslaunch's default 15 + 2 s: the parent roslaunch
     # waits for this one, and a user's Ctrl-C should stop everything promptly.
-    os.execvp('roslaunch', ['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out])
+    sys.exit(supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out]))

@@ -1,8 +1,9 @@
 """launch_machines: starts every robot's nodes on its own computer (machines.launch).
 
 Reads the formation config and its hosts file (``formation_bringup.hosts``), writes a launch file
-with one ``<machine>`` and one robot.launch per agent (its row of the config only), and replaces
-itself with ``roslaunch`` on it: roslaunch then connects to each robot over ssh, runs the
+with one ``<machine>`` and one robot.launch per agent (its row of the config only), and runs
+``roslaunch`` on it, staying its parent as launch_agents does (formation_common.processes.supervise:
+signals passed on, nodes it left running stopped when it ends): roslaunch then connects to each robot over ssh, runs the
 env-loader there (robot_env.sh: the robot's workspace, its ROS_IP, checked) and starts the nodes.
 
 Usage (machines.launch runs it):
@@ -21,6 +22,7 @@ import rospkg
 import yaml
 
 from formation_bringup import hosts as hostfile
+from formation_common.processes import supervise
 from formation_bringup.launch_agents import SAFETY, base_profiles
 from formation_stabilization import config, distributed
 
@@ -87,4 +89,4 @@ def main(argv=None):
         sys.stdout.write('launch_machines: %s on %s%s\n' % (name, (h['user'] + '@') if h['user'] else '', h['address']))
     sys.stdout.flush()
     # as launch_agents: a node that ignores SIGINT is escalated in seconds, not 15 + 2
-    os.execvp('roslaunch', ['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out])
+    sys.exit(supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out]))

@@ -14,6 +14,7 @@ import os
 import signal
 import socket
 import subprocess
+import sys
 import time
 
 
@@ -79,6 +80,26 @@ def alive(processes):
     return {(p, t) for p, t in processes if p in table and table[p][1] == t and table[p][2] != 'Z'}
 
 
+def holding_master(uri):
+    """The live processes (a set of (pid, start time)) whose environment says
+    ``ROS_MASTER_URI=uri``: every node of a launch on a private master, even one whose launch has
+    ended (an orphan belongs to init, no longer to the launch's tree). Processes of other users
+    cannot be read and are not counted."""
+    key = ('ROS_MASTER_URI=%s' % uri).encode()
+    out = set()
+    for pid, (_, start, state) in _process_table().items():
+        if pid == os.getpid() or state == 'Z':
+            continue
+        try:
+            with open('/proc/%d/environ' % pid, 'rb') as f:
+                env = f.read().split(b'\0')
+        except OSError:       # gone meanwhile, or not ours
+            continue
+        if key in env:
+            out.add((pid, start))
+    return out
+
+
 def kill_all(processes):
     """SIGKILL to every one of ``processes`` still running."""
     for pid, _ in alive(processes):
@@ -115,6 +136,88 @@ def stop_tree(proc, interrupt=True, timeout=20.0):
         pass
     kill_all(procs)
     return proc.wait()
+
+
+PR_SET_CHILD_SUBREAPER = 36   # linux/prctl.h
+
+
+def become_subreaper():
+    """Makes this process the parent of its orphaned descendants (Linux's child subreaper):
+    a process whose parent ends is handed to this one instead of init, so that it can still be
+    found (its children) and stopped. True if the kernel agreed."""
+    import ctypes
+    try:
+        return ctypes.CDLL(None, use_errno=True).prctl(PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _children():
+    """The pids of this process's live children."""
+    me = os.getpid()
+    return [p for p, (ppid, _, state) in _process_table().items() if ppid == me and state != 'Z']
+
+
+def _reap():
+    """Collects the exit status of every ended child (no zombie left behind)."""
+    while True:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            return
+        if pid == 0:
+            return
+
+
+def stop_orphans(timeout=3.0):
+    """Stops every child of this process (a subreaper's orphans: the processes a child of
+    it left running when it ended): SIGINT to each one's process group (as roslaunch stops a
+    node), then SIGKILL to those left after ``timeout`` s, repeated for the orphans that
+    their end hands on here. Returns how many it stopped."""
+    deadline = time.monotonic() + timeout
+    stopped = set()
+    while True:
+        _reap()
+        kids = _children()
+        if not kids:
+            return len(stopped)
+        late = time.monotonic() > deadline
+        for pid in kids:
+            if pid in stopped and not late:
+                continue
+            stopped.add(pid)
+            for kill in ((lambda: os.killpg(pid, signal.SIGKILL)), (lambda: os.kill(pid, signal.SIGKILL))) if late \
+                    else ((lambda: os.killpg(pid, signal.SIGINT)), (lambda: os.kill(pid, signal.SIGINT))):
+                try:
+                    kill()
+                    break
+                except (ProcessLookupError, PermissionError):
+                    continue
+        time.sleep(0.05)
+
+
+def supervise(args, orphan_timeout=3.0):
+    """Runs ``args`` as a child in a process group of its own and waits for it, as ``exec``
+    would but staying its parent: SIGINT, SIGTERM and SIGHUP sent here are passed on to it
+    (once: a terminal's Ctrl-C or roslaunch's signal to this process group does not reach it
+    twice), and when it ends, whatever it left running is stopped (stop_orphans; this process
+    is made a subreaper first, so that those orphans come here, not to init). For a roslaunch
+    started by a node: roslaunch stopped while it is still starting nodes can leave some of
+    them running without a launch. Returns the child's exit code (128 + N for signal N)."""
+    become_subreaper()
+    proc = subprocess.Popen(list(args), process_group=0) if sys.version_info >= (3, 11) \
+        else subprocess.Popen(list(args), preexec_fn=os.setpgrp)
+
+    def forward(signum, frame):
+        try:
+            os.kill(proc.pid, signum)
+        except ProcessLookupError:
+            pass
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, forward)
+    code = proc.wait()
+    stop_orphans(orphan_timeout)
+    return 128 - code if code < 0 else code
 
 
 def _terminate_is_exit():

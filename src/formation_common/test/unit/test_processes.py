@@ -58,3 +58,43 @@ def test_an_ended_process_is_not_looked_up_again(monkeypatch):
         proc.wait()
         monkeypatch.setattr(processes, 'launch_processes', lambda pid: pytest.fail('looked up pid %d' % pid))
     assert proc.returncode == 0
+
+
+# supervise() changes the calling process (subreaper, signal handlers): each test runs it in a
+# Python of its own. The supervised shell starts a sleeper in a session of its own, as roslaunch
+# starts a node, prints the sleeper's pid and exits (or waits) without stopping it.
+SUPERVISOR = ('import sys; from formation_common.processes import supervise; '
+              'sys.exit(supervise(["/bin/sh", "-c", sys.argv[1]]))')
+
+
+def _supervisor(shell):
+    import os
+    import sys
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    return processes.started([sys.executable, '-c', SUPERVISOR, shell], stdout=subprocess.PIPE, text=True, env=env)
+
+
+def test_supervise_stops_what_its_child_left_running_and_returns_its_code():
+    # the orphan: without a subreaper it would go to init and run on
+    with _supervisor('setsid sleep 60 & echo $!; exit 3') as proc:
+        orphan = int(proc.stdout.readline())
+        try:
+            assert proc.wait(timeout=20.0) == 3
+            assert not _alive(orphan), 'the supervisor ended while its child\'s orphan still ran'
+        finally:
+            processes.kill_all({(orphan, processes._process_table().get(orphan, (0, 0))[1])})
+
+
+def test_supervise_passes_a_ctrl_c_on_to_a_child_out_of_its_process_group():
+    import os
+    import signal
+    # a child that waits for a SIGINT, then exits 5; out of the supervisor's process group, so
+    # that a signal to the group (a terminal's Ctrl-C, roslaunch stopping a node) reaches it once
+    shell = 'n=0; trap "n=1" INT; setsid sleep 60 & echo $! $$; ' \
+            'while [ $n -eq 0 ]; do sleep 0.05; done; exit 5'
+    with _supervisor(shell) as proc:
+        orphan, child = map(int, proc.stdout.readline().split())
+        assert os.getpgid(child) != os.getpgid(proc.pid)
+        os.killpg(proc.pid, signal.SIGINT)   # as roslaunch stops a node: its whole process group
+        assert proc.wait(timeout=20.0) == 5
+        assert _gone(orphan, within=1.0)
