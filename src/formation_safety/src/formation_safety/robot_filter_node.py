@@ -91,12 +91,6 @@ class TeamCache:
                 table[[self.index[name] for name, _ in team]] = [row for _, row in team]
             self.table = table
 
-    @property
-    def poses(self):
-        """{name: (x, y, theta, stamp s)} of every robot seen."""
-        with self.lock:
-            return {name: tuple(self.table[k].tolist()) for name, k in self.index.items()}
-
     def others(self, name, now):
         """(k, 4) array of (x, y, theta, age s) of every robot but ``name``."""
         with self.lock:

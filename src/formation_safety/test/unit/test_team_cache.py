@@ -31,7 +31,6 @@ def test_others_are_every_robot_but_itself_with_ages_and_missing_ones_kept():
     np.testing.assert_allclose(cache.others('a', 12.0), [[3.5, 4.0, -1.0, 1.0], [5.0, 6.0, 0.0, 3.0], [7.0, 8.0, 1.0, 1.0]])
     # a robot the team does not have sees every one; ages are never negative (a clock behind)
     assert cache.others('zz', 0.0).shape == (4, 4) and (cache.others('zz', 0.0)[:, 3] == 0.0).all()
-    assert cache.poses['b'] == (3.5, 4.0, -1.0, 11.0)
 
 
 def test_a_reader_keeps_the_table_it_took():
@@ -49,4 +48,4 @@ def test_a_message_in_another_frame_or_ragged_is_ignored():
     bad = team('world', [('a', 1.0, 1.0, 0.0, 1.0), ('b', 2.0, 2.0, 0.0, 1.0)])
     bad.stamps = bad.stamps[:1]
     cache.on_team(bad)
-    assert cache.others('x', 1.0).shape == (0, 4) and cache.poses == {}
+    assert cache.others('x', 1.0).shape == (0, 4) and cache.index == {}
