@@ -74,7 +74,8 @@ demo: build
 	$(ROSENV); $(PY) tools/demo.py --out $(OUT)
 
 # The benchmarks of bench/run_all.py's plan (those in its BY_HAND are run by hand), one after the
-# other, within 20 minutes (--budget): bench/results.md and bench/results.json (the same figures,
+# other: the live ones within 20 minutes (--budget), then the safety filters' 200-start tables on
+# the model (about half an hour more): bench/results.md and bench/results.json (the same figures,
 # with the date, core count and load); then doc/benchmarks.md and the README's figures from it.
 bench: build
 	$(ROSENV); $(PY) bench/run_all.py

@@ -10,7 +10,8 @@ results.json, and the same figures as Markdown tables into results.md (tools/ben
 writes doc/benchmarks.md and the README's figures from results.json).
 Nothing here passes or fails: a benchmark that exits non-zero is recorded as such, and the
 rest still run. The time-to-formation runs stop starting new seeds when the budget (20 minutes)
-would be exceeded, and the tables say how many seeds ran. Every bench/*.py must be in the plan
+would be exceeded, and the tables say how many seeds ran; the safety benchmarks (bench/safety.py,
+the model's 200 starts a scenario, about half an hour more) run whole after them. Every bench/*.py must be in the plan
 or in BY_HAND (run by hand), so that none is silently left out.
 """
 import argparse
@@ -30,15 +31,14 @@ import scipy
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-# Run by hand only, for make bench's 20 minutes (doc/measurements.md gives each one's command and
-# date; tools/bench_doc.py links their figures):
-# safety.py (200 runs of each scenario: about 12 minutes alone), one_process.py (about 17
-# minutes; the closed-loop steps below compare one process with separate ones),
+# Run by hand only (doc/measurements.md gives each one's command and date; tools/bench_doc.py
+# links their figures): one_process.py (about 17 minutes; the closed-loop steps below compare one
+# process with separate ones),
 # distributed.py (live central and distributed runs seed by seed).
 # spacing.py (a team to formations spaced 0.94-1.25 m apart: the spacing check's evidence).
 # robot_filter.py (the per-robot filter's cost per command against another commit's, on the
 # same recorded calls: a before/after of a change, not a figure of one tree).
-BY_HAND = {'safety.py', 'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py',   # hosts.py: root, namespaces
+BY_HAND = {'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py',   # hosts.py: root, namespaces
            'spacing.py', 'robot_filter.py'}
 
 
@@ -56,6 +56,11 @@ def unplanned(steps):
     """The benchmark scripts in bench/ that neither ``steps`` nor BY_HAND name."""
     planned = {s for _, s, _ in steps} | {os.path.basename(__file__)} | BY_HAND
     return sorted(f for f in os.listdir(HERE) if f.endswith('.py') and f not in planned)
+
+
+# the per-robot filter on a base profile: the three scenarios of issue 24's table
+SAFETY_ON_BASE = ['--runs', '200', '--scenarios', 'series1,series3,swap8', '--filters', 'robot', '--no-extras',
+                  '--jobs', '2']
 
 
 def plan(seeds):
@@ -86,7 +91,17 @@ def plan(seeds):
         ('closed_loop_one_process', 'closed_loop.py', ['--counts', '4,10,20,50,100', '--one-process',
                                                        'safety:=false']),
         ('closed_loop', 'closed_loop.py', ['--counts', '4,10,20,50,100', 'safety:=false']),
+        # the safety filters on the ROS-free model of the loop, 200 seeded starts a scenario (20 of
+        # the 20- and 50-turtle ones), outside the budget (about half an hour on 2 cores, both
+        # busy): central against per robot on ideal bases, then the per-robot filter on each base
+        # profile; each also writes its own page (bench/safety*.md)
+        ('safety', 'safety.py', ['--runs', '200', '--runs-large', '20', '--jobs', '2']),
+        ('safety_turtlebot2', 'safety.py', SAFETY_ON_BASE + ['--base', 'turtlebot2', '--out',
+                                                            os.path.join(HERE, 'safety_turtlebot2.md')]),
+        ('safety_turtlebot3', 'safety.py', SAFETY_ON_BASE + ['--base', 'turtlebot3', '--out',
+                                                            os.path.join(HERE, 'safety_turtlebot3.md')]),
     ]
+SAFETY_STEPS = ('safety', 'safety_turtlebot2', 'safety_turtlebot3')
 # By hand (not in make bench, for its 15 minutes): time_to_formation.py --rtf 5 lossy:=true,
 # --rtf 20, --seeds 20.
 
@@ -219,6 +234,19 @@ def closed_loop_tables(results):
     return '\n'.join(out)
 
 
+def safety_tables(results):
+    """The safety benchmark's pages (bench/safety.py), each under its own heading."""
+    out = []
+    for key in SAFETY_STEPS:
+        f = _fig(results, key)
+        if not f:
+            out += [_missing(results, [key], key.replace('_', ' ')), '']
+            continue
+        out += ['### %s (`bench/%s`)' % (f['title'][0].upper() + f['title'][1:], os.path.basename(f['out'])), '',
+                f['markdown'], '']
+    return '\n'.join(out)
+
+
 def markdown(meta, results):
     out = ['# Benchmarks', '',
            'Written by `make bench` (`bench/run_all.py`) on %s: %s, %d cores, load average %.2f before '
@@ -247,6 +275,8 @@ def markdown(meta, results):
            closed_loop_tables(results), '',
            '## Iterations of (1) to a shape error below 1e-6 (`bench/convergence.py`, 100 random starts)', '',
            (_fig(results, 'convergence') or {}).get('markdown') or _missing(results, ['convergence'], 'convergence'), '',
+           '## Safety filters from random starts (`bench/safety.py`, the ROS-free model of the loop)', '',
+           safety_tables(results), '',
            '## Runs', '', '| benchmark | arguments | wall time (s) | exit |', '|---|---|---:|---:|']
     for key, r in results.items():
         out.append('| %s | `%s` | %.0f | %d |' % (key, ' '.join([r['script']] + r['args']), r['wall_s'], r['exit']))

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 bench/safety.py [--runs 200] [--runs-large 20] [--jobs 2] [--out bench/safety.md]
                                      [--picture bench/safety.png] [--log FILE] [--max-wall S]
-                                     [--scenarios series1,series3,swap8,circle20,cross50]
+                                     [--scenarios series1,series3,swap8,circle20,cross50] [--json FILE]
 
 Scenarios (each from seeded random starts, run without a filter, with the central one
 (formation_safety.central: one QP over every robot) and with one filter per robot
@@ -29,6 +29,8 @@ without a filter on the ideal base, for the time to formation against ideal.
 --log FILE appends every finished run to FILE (one JSON line each) and skips the runs already in
 it, so an interrupted benchmark can be continued; --max-wall S stops starting runs after S seconds
 and writes the table of the runs done (the table says how many of each).
+--json FILE writes the page (without its title) and the runs that missed an aim as JSON, for
+make bench (bench/run_all.py puts the tables in bench/results.md and doc/benchmarks.md).
 Needs the workspace's modules on the path: source devel/setup.bash (or make bench).
 """
 import argparse
@@ -276,6 +278,19 @@ def picture(path, seed, distance):
     fig.savefig(path, dpi=80)
 
 
+def shown_args(argv):
+    """The command line as the page shows it: without --json's file (make bench's temporary one)."""
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+        elif a == '--json':
+            skip = True
+        elif not a.startswith('--json='):
+            out.append(a)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--runs', type=int, default=200)
@@ -291,6 +306,7 @@ def main():
     ap.add_argument('--base', default='ideal', choices=('ideal', 'turtlebot2', 'turtlebot3'),
                     help='the base and localization model of every turtle (headless_turtlesim.bases)')
     ap.add_argument('--no-extras', action='store_true', help='the table only: no QP costs, no picture')
+    ap.add_argument('--json', help='also write the page (without its title) and the misses here, for make bench')
     args = ap.parse_args()
     if args.qp_only:
         print(robot_qp_lines())
@@ -332,7 +348,7 @@ def main():
           'Produced on %s (%d cores, load average %.1f at the start) by `/usr/bin/python3 bench/safety.py %s` '
           '(the ROS-free model of the loop, formation_testbed.closed_loop; filter defaults of '
           'formation_safety.defaults; each row from the runs done, the starts row says how many).'
-          % (started, os.cpu_count(), load0, ' '.join(sys.argv[1:])), '']
+          % (started, os.cpu_count(), load0, ' '.join(shown_args(sys.argv[1:]))), '']
     if args.base != 'ideal':
         md += ['Every turtle on the `%s` model (headless_turtlesim.bases: %s); controllers and filters with '
                'the profile\'s caps %s.' % (args.base, ', '.join('%s %g' % kv for kv in sorted(
@@ -354,6 +370,11 @@ def main():
                                                           ' (continued from %s)' % args.log if have else ''), '']
     with open(args.out, 'w') as f:
         f.write('\n'.join(md))
+    if args.json:
+        starts = {n: sum(1 for r in results if r[0] == n) for n in names}
+        with open(args.json, 'w') as f:
+            json.dump({'title': md[0].lstrip('# '), 'markdown': '\n'.join(md[2:]), 'missed': bad, 'starts': starts,
+                       'base': args.base, 'filters': list(filters), 'out': os.path.relpath(args.out, ROOT)}, f, indent=1)
     if not args.no_extras:
         picture(args.picture, 0, distance)
     print('\n'.join(md))

@@ -26,7 +26,6 @@ END = '<!-- end of the generated block -->'
 
 # Where the figures of each benchmark that make bench does not run are (paths from doc/).
 BY_HAND_FIGURES = {
-    'safety.py': ('../bench/safety.md', 'the central filter and a filter per robot against none, side by side'),
     'distributed.py': ('../bench/distributed.json', 'central against distributed mode, model and live'),
     'one_process.py': ('../bench/one_process.json', 'the robot side as one process against separate ones'),
     'close_starts.py': ('measurements.md#safety-filter-from-close-starts',
@@ -148,7 +147,7 @@ def benchmarks_md(data, ra=None):
         'Re-make them with `make bench` (it runs `bench/run_all.py`, then this generator). Medians of '
         'several runs where there are several; ratios were measured side by side in one run and move '
         'much less with the load than absolute times do. Not pass/fail tests.', '',
-        'Not run by `make bench` (for its 20 minutes; each is run by hand, its figures in a dated file):', '',
+        'Not run by `make bench` (each is run by hand, its figures in a dated file):', '',
         '\n'.join(by_hand), '',
         'Other figures measured by hand, each with its date and command: [measurements.md](measurements.md).', '',
         '## One step of equation (1), and b (`bench/algorithm_step.py`)', '',
@@ -178,6 +177,14 @@ def benchmarks_md(data, ra=None):
         ra.closed_loop_tables(results), '',
         '## Iterations of (1) to a shape error below 1e-6 (`bench/convergence.py`, 100 random starts)', '',
         conv, '',
+        '## Safety filters from random starts (`bench/safety.py`, the ROS-free model of the loop)', '',
+        'Every run from seeded random starts without a filter, with the central filter and with one per '
+        'robot, in formation_testbed.closed_loop (the nodes\' own modules: equation (1), the controllers, '
+        'the filters, turtlesim\'s kinematics or a base profile\'s model). The aims (issues 21 and 24): no '
+        'run closer than the safety distance, no deadlock, every run reached, the time to formation '
+        'within 1.3× the unfiltered one. [measurements.md](measurements.md#safety-filter) says what '
+        'limits each.', '',
+        ra.safety_tables(results), '',
         '## Runs', '', '| benchmark | command | wall time (s) | exit |', '|---|---|---:|---:|']
     for key, r in results.items():
         out.append('| %s | `bench/%s` | %.0f | %d |' % (key, ' '.join([r['script']] + r['args']), r['wall_s'], r['exit']))
