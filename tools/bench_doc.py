@@ -196,6 +196,31 @@ def _seeds(n):
     return '%d seed%s' % (n, '' if n == 1 else 's')
 
 
+SAFETY_NAMES = {'central': 'the central filter', 'robot': 'the per-robot filter'}
+
+
+def safety_lines(data):
+    """The README's line per safety table: the starts, and for each filter how many runs missed an
+    aim (bench/safety.py's list of them: closer than the safety distance, a deadlock, or not
+    reached) and in which scenarios."""
+    out = []
+    for key, where in (('safety', 'on ideal bases'), ('safety_turtlebot2', 'on TurtleBot 2 bases'),
+                       ('safety_turtlebot3', 'on TurtleBot 3 bases')):
+        f = _fig(data, key)
+        if not f:
+            continue
+        starts = ', '.join('%d of %s' % (n, s) for s, n in f['starts'].items())
+        parts = []
+        for k in f['filters']:
+            missed = [m.split(' seed ')[0] for m in f['missed'] if m.endswith('(%s)' % k)]
+            where_missed = ', '.join('%s %d' % (sc, missed.count(sc)) for sc in dict.fromkeys(missed))
+            parts.append('%s in %d run%s%s' % (SAFETY_NAMES[k], len(missed), '' if len(missed) == 1 else 's',
+                                               ' (%s)' % where_missed if missed else ''))
+        out.append('Safety filters %s (the model of the loop; %s starts): an aim missed (closer than the safety '
+                   'distance, a deadlock, or not reached) by %s.' % (where, starts, ' and '.join(parts)))
+    return out
+
+
 def readme_block(data):
     meta = data['meta']
     one, zero = _fig(data, 'ttf_1x'), _fig(data, 'ttf_0x')
@@ -206,6 +231,7 @@ def readme_block(data):
         if zero and zero.get('summary'):
             text += '), %.2f× at `real_time_factor:=0` (%s' % (zero['summary']['ratio_median'], _seeds(zero['seeds']))
         lines.append(text + ').')
+    lines += safety_lines(data)
     step = _fig(data, 'algorithm_step')
     big = step and _row(step, 'ring, 4 nearest', 10000)
     if big:
