@@ -289,8 +289,8 @@ MUTANTS = [
            'robot_processes:=2 starts both robot_nodes processes under one name: the second replaces '
            'the first, and half of the robots have no controller'),
     mutant('proc_supervise_no_subreaper', 'src/formation_common/src/formation_common/processes.py',
-           '    become_subreaper()\n    proc = subprocess.Popen',
-           '    proc = subprocess.Popen',
+           '    become_subreaper()\n    # The handlers first',
+           '    # The handlers first',
            ['src/formation_common/test/unit/test_processes.py'],
            'launch_agents and launch_machines do not take in the nodes their roslaunch leaves running when it '
            'ends during start-up: orphans of init, they run on without a launch'),

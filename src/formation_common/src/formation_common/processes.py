@@ -200,21 +200,33 @@ def supervise(args, orphan_timeout=3.0):
     """Runs ``args`` as a child in a process group of its own and waits for it, as ``exec``
     would but staying its parent: SIGINT, SIGTERM and SIGHUP sent here are passed on to it
     (once: a terminal's Ctrl-C or roslaunch's signal to this process group does not reach it
-    twice), and when it ends, whatever it left running is stopped (stop_orphans; this process
+    twice; it starts with their default actions, even where this process had SIGINT ignored),
+    and when it ends, whatever it left running is stopped (stop_orphans; this process
     is made a subreaper first, so that those orphans come here, not to init). For a roslaunch
     started by a node: roslaunch stopped while it is still starting nodes can leave some of
     them running without a launch. Returns the child's exit code (128 + N for signal N)."""
     become_subreaper()
-    proc = subprocess.Popen(list(args), process_group=0) if sys.version_info >= (3, 11) \
-        else subprocess.Popen(list(args), preexec_fn=os.setpgrp)
+    # The handlers first: a signal that comes while the child starts is passed on once it has
+    # started, and the child starts with each signal's default action (exec resets a handled
+    # signal; an ignored one it would inherit: a roslaunch started from a script's background
+    # job would have SIGINT ignored, and a shell there could not even trap it).
+    started, early = [], []
 
     def forward(signum, frame):
+        if not started:
+            early.append(signum)
+            return
         try:
-            os.kill(proc.pid, signum)
+            os.kill(started[0].pid, signum)
         except ProcessLookupError:
             pass
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, forward)
+    proc = subprocess.Popen(list(args), process_group=0) if sys.version_info >= (3, 11) \
+        else subprocess.Popen(list(args), preexec_fn=os.setpgrp)
+    started.append(proc)
+    for signum in early:
+        forward(signum, None)
     code = proc.wait()
     stop_orphans(orphan_timeout)
     return 128 - code if code < 0 else code

@@ -67,11 +67,19 @@ SUPERVISOR = ('import sys; from formation_common.processes import supervise; '
               'sys.exit(supervise(["/bin/sh", "-c", sys.argv[1]]))')
 
 
+def _ignore_sigint():
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _supervisor(shell):
     import os
     import sys
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    return processes.started([sys.executable, '-c', SUPERVISOR, shell], stdout=subprocess.PIPE, text=True, env=env)
+    # started with SIGINT ignored, as a command started in the background of a script is (CI's
+    # case): ignored on entry, a shell cannot trap it, and the child would inherit that
+    return processes.started([sys.executable, '-c', SUPERVISOR, shell], stdout=subprocess.PIPE, text=True, env=env,
+                             preexec_fn=_ignore_sigint)
 
 
 def test_supervise_stops_what_its_child_left_running_and_returns_its_code():
