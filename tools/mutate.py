@@ -200,6 +200,12 @@ MUTANTS = [
            '        cmd[~active] = wanted[~active]\n',
            '',
            [T_SAFE], 'the central filter overwrites the command of a robot it does not control'),
+    mutant('dl_hold_ends_at_a_let_through', 'src/formation_safety/src/formation_safety/deadlock.py',
+           'if held[k] or (still[k] and key in self.held_since):',
+           'if held[k]:',
+           [T_SAFE, 'src/formation_testbed/test/unit/test_closed_loop.py'],
+           'the escape\'s hold ends at the first period let through at over 10 %: four turtles knotted on '
+           'noisy Kobuki bases never back away (series 3 seed 17)'),
     # --- the controller ---------------------------------------------------------------------
     mutant('ctl_no_linear_cap', CTL,
            'v = clamp(self.linear_gain * dist * max(0.0, math.cos(err)), self.max_linear)',
@@ -268,6 +274,19 @@ MUTANTS = [
            '    if np.any((w <= room_w + 1e-9) & (h <= room_h + 1e-9)):\n',
            '    if True:\n',
            [T_CONF], 'a formation larger than the arena is accepted: goals clamped to the walls for ever'),
+    mutant('dl_escape_time_fixed', 'src/formation_safety/src/formation_safety/defaults.py',
+           "    return ESCAPE_DISTANCE / (0.5 * float(values['max_linear']))",
+           "    return float(values['escape_time'])",
+           [T_SAFE, 'src/formation_testbed/test/unit/test_closed_loop.py'],
+           'an unset ~escape_time is 1 s at any cap: a Burger backs off 0.1 m, and four knotted turtles '
+           'meet again (series 3 seed 134 on turtlebot3 bases)'),
+    mutant('conf_goals_clamped_to_the_wall', CONF,
+           'def clamp_goals(goals, ws, margin=WALL_MARGIN):',
+           'def clamp_goals(goals, ws, margin=0.0):',
+           [T_CONF, T_DIST, 'src/formation_testbed/test/unit/test_closed_loop.py'],
+           'goals clamped to the wall itself, not the wall margin inside it: a slot the filter keeps a robot '
+           'from reaches no further in, and the robot is held against the wall for ever (series 3 seed 92 '
+           'on Kobuki bases)'),
     mutant('launch_spacing_not_passed', 'src/formation_bringup/launch/formation.launch',
            '    <rosparam command="load" file="$(arg config)"/>\n'
            '    <param if="$(eval arg(\'config\') == arg(\'default_config\'))" name="formation" value="$(arg formation)"/>\n'

@@ -14,6 +14,7 @@ from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Log
 
 from formation_stabilization import algorithm
+from formation_stabilization.config import WALL_MARGIN
 from headless_turtlesim.kinematics import WORLD
 
 AGENTS = ['turtle0', 'turtle1', 'turtle2', 'turtle3']
@@ -165,7 +166,8 @@ class Faults(unittest.TestCase):
         self.change(positions=[[0.2, 0.2], [0.3, 0.4], [0.5, 0.3], [0.4, 0.2]])
         expect = self.expect()
         self.assertTrue((expect < 0).any(), 'the test positions should push a goal out')
-        self.assertLess(self.wait_goals(expect.clip(0.0, WORLD)), 1e-9)
+        # into the workspace, WALL_MARGIN (0.45 m) inside each wall: a slot a filtered robot can hold
+        self.assertLess(self.wait_goals(expect.clip(WALL_MARGIN, WORLD - WALL_MARGIN)), 1e-9)
         self.assertTrue(self.wait_log('outside the workspace', 'clamped'))
 
     def test_4_silent_agent_stops_goals_and_is_named(self):

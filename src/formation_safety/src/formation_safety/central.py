@@ -15,7 +15,7 @@ from formation_common.params import settings
 from formation_safety import qp
 from formation_safety.barriers import Barriers, closest_approach
 from formation_safety.deadlock import Escape, right_bias
-from formation_safety.defaults import DEFAULTS, validate
+from formation_safety.defaults import DEFAULTS, escape_time, validate
 from formation_safety.unicycle import look_ahead_points, to_point_velocity, to_unicycle
 
 
@@ -42,7 +42,7 @@ class SafetyFilter(Barriers):
         Barriers.__init__(self, world=world, **{k: values[k] for k in (
             'safety_distance', 'look_ahead', 'gamma', 'buffer', 'wall_margin', 'max_linear', 'max_angular')})
         self.bias, self.bias_range = values['bias'], values['bias_range']
-        self.escape_after, self.escape_time = values['escape_after'], values['escape_time']
+        self.escape_after, self.escape_time = values['escape_after'], escape_time(params, values)
         self.solve_qp = qp.SOLVERS[solver]
         self.qps = 0   # QPs solved so far (for the benchmark's cost figures)
         self.escape = Escape(self.point_distance, self.bias_range, self.max_linear,

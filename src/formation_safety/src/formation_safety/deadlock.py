@@ -11,8 +11,11 @@ the barrier, turns until the bias cancels its turn, and the pair holds still for
 live under load, and in the model from starts with a pair 0.6-0.9 m apart). So, given the
 time, a robot held still for ``escape_after`` s while it wants to move backs away from its
 nearest neighbour for ``escape_time`` s (the QP keeps that safe too), and its controller has it
-again from further away (``Escape``). ``Blocked`` reports a robot the filter has held still for
-long although it wanted to move.
+again from further away (``Escape``); once held, a robot stays held while the filter lets it
+move at under HOLD_RELEASE of its wanted speed, so that the noisy poses of a real base, which
+let a period through now and then, do not end the hold each time (four turtles knotted in
+series 3 on Kobuki bases never backed away). ``Blocked`` reports a robot the filter has held
+still for long although it wanted to move.
 """
 import math
 
@@ -29,6 +32,9 @@ ESCAPE_CLEAR = 0.3
 # controller wants, and that wanted speed is over HELD_MIN_SPEED m/s (Blocked and the escape)
 HELD_MIN_SPEED = 0.02
 HELD_FRACTION = 0.1
+# the escape's hold, once begun, lasts while the filter lets the robot's point move at less than
+# HOLD_RELEASE of the wanted speed (the knot's noisy let-throughs reached 25 %)
+HOLD_RELEASE = 0.3
 
 
 def held_still(wanted_speed, speed, min_speed=HELD_MIN_SPEED, fraction=HELD_FRACTION):
@@ -117,10 +123,13 @@ class Escape:
         return escaping
 
     def note_held(self, u_want, u, active, escaping, now, ids):
-        """Starts the escape of every robot held still for escape_after s while it wants to move."""
-        held = held_still(np.hypot(*u_want.T), np.hypot(*u.T)) & active & ~escaping
+        """Starts the escape of every robot held still for escape_after s while it wants to move
+        (held: under HELD_FRACTION of its wanted speed; then until it moves at HOLD_RELEASE)."""
+        wanted, speed = np.hypot(*u_want.T), np.hypot(*u.T)
+        held = held_still(wanted, speed) & active & ~escaping
+        still = held_still(wanted, speed, fraction=HOLD_RELEASE) & active & ~escaping
         for k, key in enumerate(ids):
-            if held[k]:
+            if held[k] or (still[k] and key in self.held_since):
                 since = self.held_since.setdefault(key, now)
                 if since > now:                       # time went back
                     since = self.held_since[key] = now

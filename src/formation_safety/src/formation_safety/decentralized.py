@@ -27,7 +27,7 @@ from formation_common.params import positive_numbers, settings
 from formation_safety import qp
 from formation_safety.barriers import Barriers
 from formation_safety.deadlock import Escape, held_still, right_bias
-from formation_safety.defaults import DEFAULTS, validate
+from formation_safety.defaults import DEFAULTS, escape_time, validate
 from formation_safety.unicycle import look_ahead_points, to_point_velocity, to_unicycle
 
 SELF = '.self'   # the robot's own key in the escape's state (no ROS name starts with a dot)
@@ -73,7 +73,7 @@ class RobotFilter(Barriers):
         Barriers.__init__(self, world=world, **{k: values[k] for k in (
             'safety_distance', 'look_ahead', 'gamma', 'buffer', 'wall_margin', 'max_linear', 'max_angular')})
         self.bias, self.bias_range = values['bias'], values['bias_range']
-        self.escape_after, self.escape_time = values['escape_after'], values['escape_time']
+        self.escape_after, self.escape_time = values['escape_after'], escape_time(params, values)
         self.range = default_range(values) if range is None else float(range)
         self.pose_timeout = float(pose_timeout)
         problems = validate_robot(dict(range=self.range, pose_timeout=self.pose_timeout))

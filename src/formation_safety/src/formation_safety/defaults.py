@@ -14,11 +14,26 @@ DEFAULTS = dict(
     bias=3.0,              # right turn per unit approach speed near a neighbour (0 = none)
     bias_range=0.3,        # m beyond Ds where the right bias starts
     escape_after=1.0,      # s a robot is held still while it wants to move before it backs away (0 = never)
-    escape_time=1.0,       # s it then moves away from its nearest neighbour instead
+    escape_time=1.0,       # s it then moves away from its nearest neighbour instead (unless given:
+                           # escape_time(), 1.0 s at the default max_linear)
 )
 
 # the parameters that may be 0 (every other one must be > 0)
 MAY_BE_ZERO = ('buffer', 'wall_margin', 'bias', 'bias_range', 'escape_after')
+
+
+# m an escape backs a robot off at half its cap, unless ~escape_time is given: a robot's radius
+# (half the default safety distance), 1.0 s at 0.5 m/s. A Burger's 0.2 m/s backed off only
+# 0.1 m in a second, too little to untie four turtles knotted in series 3 (seed 134).
+ESCAPE_DISTANCE = 0.25
+
+
+def escape_time(given, values):
+    """s an escape lasts: ``given['escape_time']`` when set, else the time to back off
+    ESCAPE_DISTANCE at half the robot's cap (``values['max_linear']``)."""
+    if given.get('escape_time') is not None:
+        return float(given['escape_time'])
+    return ESCAPE_DISTANCE / (0.5 * float(values['max_linear']))
 
 
 def validate(params):

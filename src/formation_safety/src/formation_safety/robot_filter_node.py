@@ -188,7 +188,9 @@ class RobotFilterNode:
 def read_params(get, prefix='~'):
     """(filter, options, problems) from a getter ``get(name, default)`` of this robot's private
     parameters; problems is a list of (parameter, reason)."""
-    fparams = {k: get(k, v) for k, v in DEFAULTS.items()}
+    fparams = {k: get(k, v) for k, v in DEFAULTS.items() if k != 'escape_time'}
+    if get('escape_time', None) is not None:        # unset: from the caps (defaults.escape_time)
+        fparams['escape_time'] = get('escape_time', None)
     opts = {k: get(k, v) for k, v in NODE_DEFAULTS.items()}
     ws, rng = get('workspace', None), get('range', None)
     frame_id = get('frame_id', 'world')

@@ -19,7 +19,8 @@ Private parameters (defaults):
     ~bias_range       m beyond the barrier distance where the swerve starts (0.3)
     ~escape_after     s a robot that wants to move may be held still before it backs away from
                       its nearest neighbour (1.0; 0: never): the swerve's own deadlocks
-    ~escape_time      s it backs away, the barriers kept (1.0)
+    ~escape_time      s it backs away at half ~max_linear, the barriers kept (default: the time to
+                      back off 0.25 m, 1.0 s at 0.5 m/s)
     ~workspace        [xmin, ymin, xmax, ymax] of the walls, m: the arena (default: the
                       workspace of the formation node's ~status, the config's; one of the two is
                       required)
@@ -247,7 +248,9 @@ class SafetyFilterNode:
 def read_params():
     """The node's private parameters, checked; logfatal naming each bad one, then exit 1."""
     agents, ws = configured_team()
-    fparams = {k: rospy.get_param('~' + k, v) for k, v in safety.DEFAULTS.items()}
+    fparams = {k: rospy.get_param('~' + k, v) for k, v in safety.DEFAULTS.items() if k != 'escape_time'}
+    if rospy.get_param('~escape_time', None) is not None:     # unset: from the caps (defaults.escape_time)
+        fparams['escape_time'] = rospy.get_param('~escape_time', None)
     opts = {k: rospy.get_param('~' + k, v) for k, v in NODE_DEFAULTS.items()}
     frame_id = rospy.get_param('~frame_id', 'world')
     problems = checks.named('~', [('agents', checks.names(agents))] + safety.validate(fparams)

@@ -2,10 +2,12 @@
 import math
 
 import numpy as np
+import pytest
 from hypothesis import assume, given, settings, strategies as st
 
 from formation_safety import (DEFAULTS, Blocked, SafetyFilter, look_ahead_points,
                               to_point_velocity, to_unicycle, validate)
+from formation_safety.deadlock import HELD_FRACTION, HOLD_RELEASE, Escape
 from headless_turtlesim.kinematics import WORLD, unicycle_step
 
 ARENA = (0.0, 0.0, WORLD, WORLD)   # a square arena of turtlesim's size
@@ -103,11 +105,16 @@ def test_safe_wanted_velocities_pass_unchanged(scene):
     f, poses, wanted = scene
     plain = SafetyFilter(ARENA, bias=0.0)
     r = plain.filter(poses, wanted)
-    if barrier_violations(plain, poses, wanted) == []:
+    if barrier_violations(plain, poses, wanted, tol=-1e-6) == []:     # safe, with room to spare
         np.testing.assert_allclose(r.cmd, wanted, atol=1e-9)
         assert not r.acted.any()
-    else:
+    elif barrier_violations(plain, poses, wanted):
         assert r.acted.any()
+    else:
+        # on a barrier's edge within the QP's tolerance (found by hypothesis: two points exactly
+        # the barrier distance apart, one creeping closer at 5e-7 m/s; cvxopt moved another
+        # robot by 1e-4 m/s): either answer, but a safe one
+        assert barrier_violations(plain, poses, r.cmd) == []
 
 
 @given(st.floats(-math.pi, math.pi), st.floats(-1, 1), st.floats(-2, 2), st.floats(0.01, 0.5))
@@ -313,3 +320,49 @@ def test_central_filter_slows_an_approach_sooner_on_old_poses():
     old = f.filter(poses, wanted, ages=[0.2, 0.2])
     assert old.cmd[:, 0].max() < fresh.cmd[:, 0].min() - 0.05
     assert old.acted.all()
+
+
+def _escape_after_periods(ratios, period=0.05):
+    """Feeds Escape.note_held one robot wanting its point to move at 0.3 m/s and let move at
+    ratio x that, one period each; returns the time its escape began, or None."""
+    e = Escape(0.7, 0.3, 0.5, escape_after=1.0, escape_time=1.0)
+    want = np.array([[0.3, 0.0]])
+    for k, ratio in enumerate(ratios):
+        now = k * period
+        e.note_held(want, ratio * want, np.array([True]), np.array([False]), now, ['r'])
+        if 'r' in e.escape_until:
+            return now
+    return None
+
+
+def test_a_hold_survives_short_let_throughs_under_the_release_fraction():
+    # the knot of series 3 on noisy bases (Kobuki seed 17): held at 5 % of the wanted speed, the
+    # noisy poses let one period in ten through at 25 %; each such period used to end the hold,
+    # so no robot ever backed away
+    assert HELD_FRACTION < 0.25 < HOLD_RELEASE
+    assert _escape_after_periods(([0.05] * 9 + [0.25]) * 6) == pytest.approx(1.0)
+
+
+def test_a_let_through_over_the_release_fraction_ends_the_hold():
+    assert _escape_after_periods(([0.05] * 9 + [0.5]) * 6) is None     # moving half the time: not held
+    assert _escape_after_periods([0.25] * 60) is None                   # a hold begins under 10 % only
+    assert _escape_after_periods([0.05] * 60) == pytest.approx(1.0)
+
+
+def test_escape_time_backs_off_the_same_distance_at_any_cap():
+    from formation_safety.decentralized import RobotFilter
+    for make in (SafetyFilter, RobotFilter):
+        assert make(ARENA).escape_time == pytest.approx(1.0)                   # 0.5 m/s: 1 s
+        assert make(ARENA, max_linear=0.2).escape_time == pytest.approx(2.5)   # a Burger's 0.2 m/s
+        assert make(ARENA, max_linear=0.2, escape_time=0.7).escape_time == 0.7  # given: as given
+        assert make(ARENA, max_linear=0.2).escape.escape_time == pytest.approx(2.5)
+
+
+def test_the_robot_filter_node_leaves_an_unset_escape_time_to_the_caps():
+    from formation_safety.robot_filter_node import read_params
+    given = {'workspace': list(ARENA), 'max_linear': 0.2}
+    filt, _, problems = read_params(lambda name, default: given.get(name, default))
+    assert not [p for p in problems if p[1]], problems
+    assert filt.escape_time == pytest.approx(2.5)
+    given['escape_time'] = 1.5
+    assert read_params(lambda name, default: given.get(name, default))[0].escape_time == 1.5

@@ -172,10 +172,27 @@ def formation_shape(param, value, n, dim=None):
     return matrix(param, value, rows=n, cols=dim)
 
 
-# m from a robot's centre to a wall: a robot's radius (formation_safety's default wall_margin,
-# half the default safety distance); a slot closer to a wall than this is one no robot can hold
-WALL_MARGIN = 0.25
+# m from a robot's centre to a wall at which a robot can reach its slot from any side and turn
+# there: a robot's radius (0.25 m, formation_safety's default wall_margin, half the default
+# safety distance) plus twice the filter's look-ahead (0.1 m), since the filter keeps the
+# look-ahead point wall_margin + look_ahead from every wall. A slot nearer a wall than this is one
+# a filtered robot cannot hold: the goals are clamped this far in, and a formation that does not
+# fit with it is refused.
+WALL_MARGIN = 0.45
 FIT_STEPS = 720     # rotations tried, 0.25 degree apart (a box turned by 180 degrees is the same)
+
+
+def clamp_goals(goals, ws, margin=WALL_MARGIN):
+    """Goals (n x 2, or one (2,)) clamped into the arena ``ws`` less ``margin`` from each wall
+    (unchanged for None): a goal nearer a wall is one the robot cannot hold, and a formation whose
+    slots lie beyond the margin moves off the wall this way (the clamped robots' positions pull
+    the centroid of the next goals inward) instead of holding robots against it for ever."""
+    if ws is None:
+        return goals
+    g = np.array(goals, float)
+    lo = np.array([ws[0], ws[1]], float) + margin
+    hi = np.maximum(np.array([ws[2], ws[3]], float) - margin, lo)
+    return np.minimum(np.maximum(g, lo), hi)
 
 
 def fit_problem(z, ws, margin=WALL_MARGIN):

@@ -84,13 +84,6 @@ def agent_params(cfg):
     return out
 
 
-def clamp(p, workspace):
-    """p clamped into the workspace (unchanged for None)."""
-    if workspace is None:
-        return p
-    return np.array([min(max(p[0], workspace[0]), workspace[2]), min(max(p[1], workspace[1]), workspace[3])])
-
-
 class Agent:
     """One agent's state: its own and its neighbours' latest positions (with their times, in
     seconds), the formation it follows, and its goal by ``agent_update``."""
@@ -174,7 +167,7 @@ class Agent:
         me = self.positions[self.cfg.name]
         relative = {j: self.positions[j] - me for j in self.cfg.neighbours}
         g = algorithm.agent_update(me, relative, self.cfg.neighbours, self.b, self.cfg.h, self.r)
-        c = clamp(g, self.cfg.workspace)
+        c = config.clamp_goals(g, self.cfg.workspace)
         return c, bool((c != g).any())
 
     def next_period(self, rng):

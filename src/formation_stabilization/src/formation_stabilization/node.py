@@ -207,10 +207,7 @@ class FormationNode:
                       % (self.formation_name, self.error, self.cfg.agents[k], far[k]))
 
     def _clamp(self, goals):
-        xmin, ymin, xmax, ymax = self.cfg.workspace
-        clamped = goals.copy()
-        clamped[:, 0] = clamped[:, 0].clip(xmin, xmax)
-        clamped[:, 1] = clamped[:, 1].clip(ymin, ymax)
+        clamped = config.clamp_goals(goals, self.cfg.workspace)
         moved = [self.cfg.agents[i] for i in np.flatnonzero((clamped != goals).any(axis=1))]
         if moved:
             rospy.logwarn_throttle(5.0, 'goals of %s lie outside the workspace %s: clamped (the formation does '

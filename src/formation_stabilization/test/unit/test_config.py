@@ -111,11 +111,11 @@ def test_a_formation_that_fits_no_rotation_is_refused_with_its_sizes():
         config.from_params(cfg, dim=2)
     msg = str(e.value)
     assert msg.startswith('~formations/square: does not fit the arena at any rotation: 30.00 m x 30.00 m')
-    assert '11.09 m x 11.09 m leaves 10.59 m x 10.59 m with 0.25 m from each wall' in msg
+    assert '11.09 m x 11.09 m leaves 10.19 m x 10.19 m with 0.45 m from each wall' in msg
 
 
 def test_a_formation_that_fits_only_turned_is_accepted():
-    room = WORLD[2] - 2 * config.WALL_MARGIN                # 10.59 m; its diagonal 14.97 m
+    room = WORLD[2] - 2 * config.WALL_MARGIN                # 10.19 m; its diagonal 14.41 m
     line = np.array([[0, 0], [4.6, 0], [9.2, 0], [14.0, 0]])
     assert config.fit_problem(line, WORLD) is None          # 14 m: fits along the diagonal only
     assert config.fit_problem(line * 15.2 / 14.0, WORLD)   # 15.2 m: no rotation fits
@@ -123,6 +123,16 @@ def test_a_formation_that_fits_only_turned_is_accepted():
     assert config.fit_problem(square, WORLD) is None        # exactly the room: fits
     assert config.fit_problem(square * 1.01, WORLD)
     assert config.fit_problem(square * 100, None) is None   # no workspace: nothing to fit
+
+
+def test_goals_are_clamped_the_wall_margin_inside_the_arena():
+    m = config.WALL_MARGIN
+    goals = np.array([[-3.0, 5.0], [5.0, 0.1], [12.0, 20.0], [5.0, 6.0]])
+    got = config.clamp_goals(goals, WORLD)
+    assert np.allclose(got, [[m, 5.0], [5.0, m], [WORLD[2] - m, WORLD[3] - m], [5.0, 6.0]])
+    assert np.allclose(config.clamp_goals(goals[0], WORLD), [m, 5.0])      # one goal
+    assert config.clamp_goals(goals, None) is goals                          # no workspace
+    assert np.allclose(goals[0], [-3.0, 5.0])                                # not changed in place
 
 
 def test_a_requested_formation_must_fit_too():

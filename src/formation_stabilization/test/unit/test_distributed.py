@@ -314,7 +314,7 @@ def test_agent_goal_clamped_into_the_workspace():
     for name in NAMES:
         ag.pose(name, 1.0, 1.0, 0.0)
     g, clamped = ag.goal(0.0)
-    assert clamped and g[0] == 0.0
+    assert clamped and g[0] == config.WALL_MARGIN      # the margin inside the wall
 
 
 def test_next_period_jitter_bounds():

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from first_turn_then_move.control import FirstTurnThenMove
-from formation_stabilization import algorithm
+from formation_stabilization import algorithm, config
 from formation_safety import Blocked, SafetyFilter
 from headless_turtlesim import bases as base_models
 from headless_turtlesim.kinematics import DT, WORLD, Swarm
@@ -99,7 +99,7 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
         p, ages = seen()
         if t >= next_formation - 1e-9:
             next_formation += FORMATION_DT
-            goals = np.clip(algorithm.update(p[:, :2], a, b, h, r), 0.0, WORLD)
+            goals = config.clamp_goals(algorithm.update(p[:, :2], a, b, h, r), ARENA)
             err = algorithm.shape_error(p[:, :2], z, r)
             if err < tolerance:
                 below = t if below is None else below

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from formation_safety import DEFAULTS, SafetyFilter
+from formation_safety.decentralized import RobotTeam
 from formation_testbed import closed_loop
 from formation_testbed.closed_loop import ARENA
 from formation_testbed.placement import spawn_poses
@@ -53,3 +54,24 @@ def test_without_the_escape_the_pair_stays_held():
     r = _to_the_line(HELD_STARTS[3], escape_after=0.0)
     assert not r['reached']
     assert {k for _, k in r['blocked']} == {2, 3}, r
+
+
+# Series 3 on noisy, slow bases with the per-robot filter (bench/safety_turtlebot2.md of
+# 2026-12-24 05:16: these seeds were not reached). 17: four turtles in a knot about 0.65 m
+# apart, each held at about a tenth of its wanted speed with a noisy period let through now and
+# then, which ended the escape's hold every time. 92: the line's end slot 0.08 m from a wall;
+# the robot was held against it for ever (its goal clamped only to the wall itself). Burger seed
+# 134: four turtles knotted the same way escaped again and again, 0.1 m each time at the Burger's
+# 0.2 m/s in escape_time's old fixed 1 s, and met again (a livelock).
+BASE_CAPS = {'turtlebot2': {'max_linear': 0.5, 'max_angular': 1.5},    # config/base/<profile>.yaml
+             'turtlebot3': {'max_linear': 0.2, 'max_angular': 1.5}}
+
+
+@pytest.mark.parametrize('base, seed', [('turtlebot2', 17), ('turtlebot2', 92), ('turtlebot3', 134)])
+def test_series3_on_robot_bases_is_reached(base, seed):
+    caps = BASE_CAPS[base]
+    start = np.array(spawn_poses(4, seed))
+    r = closed_loop.run(start, REPORT_A, [(REPORT_LINE, 0.0), (REPORT_LINE, np.pi / 2)],
+                        safety=RobotTeam(ARENA, 4, **caps), base=base, seed=seed, control=caps)
+    assert r['reached'], r
+    assert r['closest'] >= DEFAULTS['safety_distance'], r
