@@ -14,8 +14,8 @@ formation config; launch_agents and robot.launch pass them):
     ~stale_timeout  seconds without a pose after which a neighbour (or the agent itself) is
                     silent: no goal is published and the silent one is named (2.0)
     ~frame_id       frame of robot_pose and goal (world)
-    ~workspace      [xmin, ymin, xmax, ymax] (none): poses outside are ignored, a goal outside
-                    is clamped into it
+    ~workspace      [xmin, ymin, xmax, ymax] (none): poses outside are ignored, a goal is clamped
+                    to 0.45 m inside it (config.WALL_MARGIN)
 
 Subscribes robot_pose (its own), ../<neighbour>/robot_pose for each neighbour (the agents are
 sibling namespaces: /turtle1/robot_pose beside /turtle0), both geometry_msgs/PoseStamped, and
@@ -128,8 +128,9 @@ class AgentNode:
                                                                      or 'none: an anchor'))
             self.holding = True
         if clamped:
-            rospy.logwarn_throttle(5.0, '%s: goal outside the workspace %s: clamped (the formation does not fit there)'
-                                   % (self.cfg.name, list(self.cfg.workspace)))
+            rospy.logwarn_throttle(5.0, '%s: goal outside the workspace %s or within %.2f m of a wall: clamped '
+                                   '%.2f m inside (the formation does not fit there)'
+                                   % (self.cfg.name, list(self.cfg.workspace), config.WALL_MARGIN, config.WALL_MARGIN))
         self._publish(now, goal)
 
     def _publish(self, now, goal):

@@ -12,7 +12,8 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
     ~stale_timeout     seconds without a pose after which an agent counts as silent (2.0)
     ~frame_id          frame of robot_pose and goal (world)
     ~workspace         [xmin, ymin, xmax, ymax] of the arena (none): a pose outside it is ignored
-                       (a localization fault), a goal outside it is clamped into it
+                       (a localization fault), a goal is clamped to 0.45 m inside it
+                       (config.WALL_MARGIN)
 
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
 (geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped).
@@ -210,8 +211,9 @@ class FormationNode:
         clamped = config.clamp_goals(goals, self.cfg.workspace)
         moved = [self.cfg.agents[i] for i in np.flatnonzero((clamped != goals).any(axis=1))]
         if moved:
-            rospy.logwarn_throttle(5.0, 'goals of %s lie outside the workspace %s: clamped (the formation does '
-                                   'not fit there)' % (', '.join(moved), list(self.cfg.workspace)))
+            rospy.logwarn_throttle(5.0, 'goals of %s lie outside the workspace %s or within %.2f m of a wall: '
+                                   'clamped %.2f m inside (the formation does not fit there)'
+                                   % (', '.join(moved), list(self.cfg.workspace), config.WALL_MARGIN, config.WALL_MARGIN))
         return clamped
 
     def _track_reached(self, now, err):
