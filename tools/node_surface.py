@@ -531,19 +531,37 @@ class Scanner:
         if not (what and what[0] == 'def' and isinstance(what[2], ast.FunctionDef)):
             surface.unresolved.append(('%s:%d' % (mod.path, call.lineno), 'a getter given to an unknown helper'))
             return True
-        hmod, fn = what[1], what[2]
-        pos = [i for i, a in enumerate(host.args) if a is lam]
-        kw = [k.arg for k in host.keywords if k.value is lam]
+        self._getter_calls(surface, what[1], what[2], host, lam, prefix, set())
+        return True
+
+    def _getter_calls(self, surface, hmod, fn, host, arg, prefix, seen):
+        """The names helper ``fn`` (called by ``host`` with the getter ``arg``) asks its getter
+        for, and those of every helper it hands the getter on to (``filter_params(get)``)."""
+        if fn in seen:
+            return
+        seen.add(fn)
+        pos = [i for i, a in enumerate(host.args) if a is arg]
+        kw = [k.arg for k in host.keywords if k.value is arg]
         argnames = [a.arg for a in fn.args.args]
         getter = argnames[pos[0]] if pos else (kw[0] if kw else None)
         for sub in ast.walk(fn):
-            if isinstance(sub, ast.Call) and isinstance(sub.func, ast.Name) and sub.func.id == getter and sub.args:
+            if not isinstance(sub, ast.Call):
+                continue
+            if isinstance(sub.func, ast.Name) and sub.func.id == getter and sub.args:
                 for name, loop_default in self.strings(hmod, sub.args[0]) or ():
                     full = prefix + name
                     if full.startswith('~'):
                         d = self._default(hmod, sub.args[1] if len(sub.args) > 1 else None, loop_default)
                         surface.param(full[1:], d)
-        return True
+                continue
+            passed = [a for a in list(sub.args) + [k.value for k in sub.keywords]
+                      if isinstance(a, ast.Name) and a.id == getter]
+            if passed:
+                what = resolve(hmod, sub.func)
+                if what and what[0] == 'def' and isinstance(what[2], ast.FunctionDef):
+                    self._getter_calls(surface, what[1], what[2], sub, passed[0], prefix, seen)
+                else:
+                    surface.unresolved.append(('%s:%d' % (hmod.path, sub.lineno), 'a getter given to an unknown helper'))
 
     def _whole_namespace(self, surface, mod, call):
         """params = rospy.get_param('~') in a function that checks them against a table it is

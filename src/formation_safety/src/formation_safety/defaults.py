@@ -36,6 +36,17 @@ def escape_time(given, values):
     return ESCAPE_DISTANCE / (0.5 * float(values['max_linear']))
 
 
+def read_params(get):
+    """The filter's tuning read with ``get(name, default)`` (a node's private parameters), each
+    name once: every DEFAULTS entry with its default, but ``escape_time`` only when it is set
+    (unset, the filter derives it from the caps: ``escape_time``). Unchecked: see ``validate``."""
+    values = {name: get(name, default) for name, default in DEFAULTS.items() if name != 'escape_time'}
+    given = get('escape_time', None)
+    if given is not None:
+        values['escape_time'] = given
+    return values
+
+
 def validate(params):
     """Return a list of (name, reason) for every bad filter parameter."""
     return positive_numbers({name: params.get(name, default) for name, default in DEFAULTS.items()},

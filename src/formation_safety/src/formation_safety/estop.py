@@ -7,6 +7,7 @@ or placed, is not stopped) and for a robot whose first pose has come. It stays s
 is refused while any robot is still silent, naming it: a robot nobody can see must not be
 driven. Times are seconds on one clock (ROS time in the node).
 """
+from formation_common import silence
 
 
 class EmergencyStop:
@@ -48,7 +49,7 @@ class EmergencyStop:
             return []
         wall = t if wall is None else wall
         return [(a, t - self.last[a][0]) for a in self.agents if a in self.last
-                and t - self.last[a][0] > self.pose_timeout and wall - self.last[a][1] > self.pose_timeout]
+                and silence.silent(t - self.last[a][0], wall - self.last[a][1], self.pose_timeout)]
 
     def check(self, t, wall=None):
         """'stopped' when a seen robot's localization has been silent too long, 'released' when

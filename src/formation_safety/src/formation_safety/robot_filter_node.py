@@ -45,7 +45,7 @@ from formation_common import params as checks
 from formation_common.geometry import planar_pose
 from formation_msgs.msg import TeamPoses
 from formation_safety.decentralized import RobotFilter
-from formation_safety.defaults import DEFAULTS, validate
+from formation_safety.defaults import read_params as filter_params, validate
 
 LOG_PERIOD = 5.0
 NODE_DEFAULTS = dict(pose_timeout=1.0, blocked_after=5.0)
@@ -188,9 +188,7 @@ class RobotFilterNode:
 def read_params(get, prefix='~'):
     """(filter, options, problems) from a getter ``get(name, default)`` of this robot's private
     parameters; problems is a list of (parameter, reason)."""
-    fparams = {k: get(k, v) for k, v in DEFAULTS.items() if k != 'escape_time'}
-    if get('escape_time', None) is not None:        # unset: from the caps (defaults.escape_time)
-        fparams['escape_time'] = get('escape_time', None)
+    fparams = filter_params(get)
     opts = {k: get(k, v) for k, v in NODE_DEFAULTS.items()}
     ws, rng = get('workspace', None), get('range', None)
     frame_id = get('frame_id', 'world')

@@ -68,6 +68,7 @@ from formation_common.geometry import planar_pose
 from formation_common.status import configured_team
 from formation_common.tick import run_ticks
 import formation_safety as safety
+from formation_safety.defaults import read_params as filter_params
 
 LOG_PERIOD = 5.0
 
@@ -248,9 +249,7 @@ class SafetyFilterNode:
 def read_params():
     """The node's private parameters, checked; logfatal naming each bad one, then exit 1."""
     agents, ws = configured_team()
-    fparams = {k: rospy.get_param('~' + k, v) for k, v in safety.DEFAULTS.items() if k != 'escape_time'}
-    if rospy.get_param('~escape_time', None) is not None:     # unset: from the caps (defaults.escape_time)
-        fparams['escape_time'] = rospy.get_param('~escape_time', None)
+    fparams = filter_params(lambda name, default: rospy.get_param('~' + name, default))
     opts = {k: rospy.get_param('~' + k, v) for k, v in NODE_DEFAULTS.items()}
     frame_id = rospy.get_param('~frame_id', 'world')
     problems = checks.named('~', [('agents', checks.names(agents))] + safety.validate(fparams)

@@ -366,3 +366,17 @@ def test_the_robot_filter_node_leaves_an_unset_escape_time_to_the_caps():
     assert filt.escape_time == pytest.approx(2.5)
     given['escape_time'] = 1.5
     assert read_params(lambda name, default: given.get(name, default))[0].escape_time == 1.5
+
+
+def test_both_filter_nodes_read_the_tuning_once_each_and_an_unset_escape_time_not_at_all():
+    from formation_safety.defaults import DEFAULTS, read_params
+    asked = []
+
+    def get(name, default, given={'gamma': 4.0}):
+        asked.append(name)
+        return given.get(name, default)
+    values = read_params(get)
+    assert sorted(asked) == sorted(DEFAULTS)            # every name asked for, once
+    assert 'escape_time' not in values and values['gamma'] == 4.0
+    assert values == {k: v for k, v in DEFAULTS.items() if k != 'escape_time'} | {'gamma': 4.0}
+    assert read_params(lambda name, default: 2.0 if name == 'escape_time' else default)['escape_time'] == 2.0

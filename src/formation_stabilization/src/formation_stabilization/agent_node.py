@@ -12,7 +12,8 @@ formation config; launch_agents and robot.launch pass them):
                     0 <= jitter < 1 (0.0): the agents then update at their own pace
     ~seed           seed of that jitter (none: a different pace every run)
     ~stale_timeout  seconds without a pose after which a neighbour (or the agent itself) is
-                    silent: no goal is published and the silent one is named (2.0)
+                    silent (of ROS time and of wall time both: formation_common.silence): no
+                    goal is published and the silent one is named (2.0)
     ~frame_id       frame of robot_pose and goal (world)
     ~workspace      [xmin, ymin, xmax, ymax] (none): poses outside are ignored, a goal is clamped
                     to 0.45 m inside it (config.WALL_MARGIN)
@@ -26,6 +27,7 @@ when the pause came, from its own pose alone, until false). Publishes goal
 (geometry_msgs/PoseStamped). Nothing else: the agent knows nobody beyond its neighbours.
 """
 import threading
+import time
 
 import numpy as np
 import rosgraph.names
@@ -66,7 +68,7 @@ class AgentNode:
             return
         stamp = (msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()).to_sec()
         with self.lock:
-            last = self.agent.pose(who, p.x, p.y, stamp)
+            last = self.agent.pose(who, p.x, p.y, stamp, time.monotonic())
         if last is not None:
             rospy.logwarn_throttle(5.0, '%s robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message'
                                    % (who, last, stamp))
@@ -90,7 +92,7 @@ class AgentNode:
 
     def tick(self):
         now = rospy.Time.now()
-        t = now.to_sec()
+        t, wall = now.to_sec(), time.monotonic()
         with self.lock:
             if self.last is not None and now < self.last:
                 rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
@@ -98,7 +100,7 @@ class AgentNode:
                 self.agent.forget()
             self.last = now
             if self.agent.hold.paused:
-                goal, _ = self.agent.goal(t)
+                goal, _ = self.agent.goal(t, wall)
                 if goal is None:
                     rospy.logwarn_throttle(5.0, '%s: paused, and no fresh robot_pose of its own: no goal'
                                            % self.cfg.name)
@@ -110,8 +112,8 @@ class AgentNode:
                                        % (self.cfg.name, rospy.resolve_name('active_formation')))
                 return
             waiting = self.agent.waiting()
-            silent = self.agent.silent(t)
-            goal, clamped = self.agent.goal(t)
+            silent = self.agent.silent(t, wall)
+            goal, clamped = self.agent.goal(t, wall)
         if waiting:
             rospy.loginfo_throttle(5.0, '%s: waiting for robot_pose from: %s' % (self.cfg.name, ', '.join(waiting)))
             return

@@ -16,6 +16,7 @@ that every agent follows: true holds each robot where it is, false lets the agen
 time), as the central node does. Like it, it sets no parameter at run time.
 """
 import threading
+import time
 
 import rospy
 from geometry_msgs.msg import PoseStamped
@@ -71,7 +72,7 @@ class Coordinator:
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:
-            self.monitor.pose(i, p.x, p.y, stamp.to_sec())
+            self.monitor.pose(i, p.x, p.y, stamp.to_sec(), time.monotonic())
 
     def _select(self, name, z, theta):
         with self.lock:
@@ -87,7 +88,7 @@ class Coordinator:
             now, self.cfg.frame_id, self.name, self.theta, self.z, self.cfg.agents, m.error,
             rospy.Time.from_sec(m.started) if m.started is not None else None,
             rospy.Time.from_sec(m.reached_at) if m.reached else None, m.change,
-            m.waiting(), m.silent(now.to_sec()), self.cfg.workspace)
+            m.waiting(), m.silent(now.to_sec(), time.monotonic()), self.cfg.workspace)
         self.status_pub.publish(msg)
         self.last_status = now
 
@@ -101,8 +102,9 @@ class Coordinator:
                 m.forget()
                 self.last_status = None     # a status at once, stamped with the new time
             self.last_tick = now
-            events = m.step(now.to_sec())
-            silent = m.silent(now.to_sec())
+            wall = time.monotonic()
+            events = m.step(now.to_sec(), wall)
+            silent = m.silent(now.to_sec(), wall)
             changed = bool(events) or silent != self.silent
             if silent != self.silent and silent:
                 rospy.logwarn('no robot_pose for more than %.1f s from: %s (the agents sensing them stop)'

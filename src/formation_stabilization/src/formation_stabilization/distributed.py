@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 from formation_common import params as checks
+from formation_common import silence
 
 from . import algorithm, config
 from .pause import Hold
@@ -92,6 +93,7 @@ class Agent:
         self.cfg = cfg
         self.positions = {}
         self.stamps = {}
+        self.arrived = {}           # wall time each one's latest pose came
         self.b = None               # this agent's row of b, once a formation is known
         self.r = None
         self.formation = None       # (name, theta, change)
@@ -102,18 +104,21 @@ class Agent:
         """The agents whose poses this one uses: itself, then its neighbours."""
         return [self.cfg.name] + sorted(self.cfg.neighbours)
 
-    def pose(self, who, x, y, stamp):
-        """The latest pose of ``who`` (this agent or a neighbour); returns the previous stamp
-        when this one is older (taken anyway, like the central node), else None."""
+    def pose(self, who, x, y, stamp, wall=None):
+        """The latest pose of ``who`` (this agent or a neighbour), come at wall time ``wall``
+        (default: stamp); returns the previous stamp when this one is older (taken anyway, like
+        the central node), else None."""
         last = self.stamps.get(who)
         self.positions[who] = np.array([x, y], dtype=float)
         self.stamps[who] = stamp
+        self.arrived[who] = stamp if wall is None else wall
         return last if last is not None and stamp < last else None
 
     def forget(self):
         """Drops every pose (ROS time went backwards)."""
         self.positions.clear()
         self.stamps.clear()
+        self.arrived.clear()
         self.hold.forget()
 
     def set_paused(self, paused):
@@ -148,21 +153,26 @@ class Agent:
         """The agents (this one or neighbours) whose pose has not come yet."""
         return [a for a in self.sensed if a not in self.stamps]
 
-    def silent(self, now):
-        """[(agent, seconds since its last pose)] over ``stale_timeout``."""
-        return [(a, now - self.stamps[a]) for a in self.sensed
-                if a in self.stamps and now - self.stamps[a] > self.cfg.stale_timeout]
+    def _stale(self, a, now, wall):
+        return silence.silent(now - self.stamps[a], (now if wall is None else wall) - self.arrived[a],
+                              self.cfg.stale_timeout)
 
-    def goal(self, now):
+    def silent(self, now, wall=None):
+        """[(agent, seconds since its last pose)] of the sensed agents silent at ROS time ``now``
+        and wall time ``wall`` (default now): over ``stale_timeout`` in both
+        (formation_common.silence)."""
+        return [(a, now - self.stamps[a]) for a in self.sensed if a in self.stamps and self._stale(a, now, wall)]
+
+    def goal(self, now, wall=None):
         """(goal, clamped) from the latest data, or (None, None) when a formation or a pose is
         missing or a pose is stale (see ``waiting`` and ``silent``). Paused: the hold, which
         needs only this robot's own fresh pose."""
         if self.hold.paused:
             name = self.cfg.name
-            if name not in self.stamps or now - self.stamps[name] > self.cfg.stale_timeout:
+            if name not in self.stamps or self._stale(name, now, wall):
                 return None, None
             return self.hold.goal(name, self.positions[name]), False
-        if self.b is None or self.waiting() or self.silent(now):
+        if self.b is None or self.waiting() or self.silent(now, wall):
             return None, None
         me = self.positions[self.cfg.name]
         relative = {j: self.positions[j] - me for j in self.cfg.neighbours}

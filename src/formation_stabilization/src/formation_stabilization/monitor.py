@@ -4,6 +4,7 @@ formation_coordinator uses it; it computes no goals."""
 import math
 
 import numpy as np
+from formation_common import silence
 
 from . import algorithm
 
@@ -19,6 +20,7 @@ class Monitor:
         self.stale_timeout = stale_timeout
         self.positions = np.zeros((len(agents), 2))
         self.stamps = [None] * len(agents)
+        self.arrived = [None] * len(agents)   # wall time each agent's latest pose came
         self.change = 0
         self.z = None
         self.r = None
@@ -39,9 +41,11 @@ class Monitor:
             self.change += 1
         self._reset_progress()
 
-    def pose(self, i, x, y, stamp):
+    def pose(self, i, x, y, stamp, wall=None):
+        """Agent ``i``'s pose, stamped ``stamp`` and come at wall time ``wall`` (default: stamp)."""
         self.positions[i] = (x, y)
         self.stamps[i] = stamp
+        self.arrived[i] = stamp if wall is None else wall
 
     def forget(self):
         """Time went backwards: every pose and the progress are dropped."""
@@ -51,11 +55,14 @@ class Monitor:
     def waiting(self):
         return [self.agents[i] for i, s in enumerate(self.stamps) if s is None]
 
-    def silent(self, now):
+    def silent(self, now, wall=None):
+        """The agents whose poses are stale at ROS time ``now`` and wall time ``wall`` (default
+        now): formation_common.silence's rule."""
+        wall = now if wall is None else wall
         return [self.agents[i] for i, s in enumerate(self.stamps)
-                if s is not None and now - s > self.stale_timeout]
+                if s is not None and silence.silent(now - s, wall - self.arrived[i], self.stale_timeout)]
 
-    def step(self, now):
+    def step(self, now, wall=None):
         """One look at the formation at time ``now``; returns the list of what changed:
         'started' (the first look with every pose fresh), 'reached' (under the tolerance for
         HOLD s; ``reached_at`` the time it went under), 'left' (over it again), as the central
@@ -66,7 +73,7 @@ class Monitor:
             self.error = math.nan
             return events
         self.error = algorithm.shape_error(self.positions, self.z, self.r)
-        if self.silent(now):
+        if self.silent(now, wall):
             self.below_since = None
             return events
         if self.started is None:

@@ -9,7 +9,8 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
     ~theta             formation rotation, radians, counter-clockwise (0.0)
     ~rate              goal updates per second, ROS time (10.0)
     ~reached_tolerance shape error (m) under which, held for 1 s, the formation is reached (0.1)
-    ~stale_timeout     seconds without a pose after which an agent counts as silent (2.0)
+    ~stale_timeout     seconds without a pose after which an agent counts as silent (2.0), of
+                       ROS time and of wall time both (formation_common.silence)
     ~frame_id          frame of robot_pose and goal (world)
     ~workspace         [xmin, ymin, xmax, ymax] of the arena (none): a pose outside it is ignored
                        (a localization fault), a goal is clamped to 0.45 m inside it
@@ -26,11 +27,13 @@ its position when the pause came, until false; formation_stabilization.pause), w
 ~paused (std_msgs/Bool). The parameters are the node's input only: it sets none at run time.
 """
 import threading
+import time
 
 import numpy as np
 import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
+from formation_common import silence
 from formation_common.tick import loop_publisher
 
 from formation_msgs.msg import FormationStatus
@@ -52,6 +55,7 @@ class FormationNode:
         n = cfg.n
         self.positions = np.zeros((n, DIM))
         self.stamps = [None] * n          # ROS time of each agent's latest pose
+        self.arrived = [None] * n         # wall time it came (formation_common.silence)
         # CSR for a large sparse graph, a dense array otherwise (algorithm.use_sparse's rule):
         # every step then costs O(edges), and a 10,000-agent ring needs 0.5 MB, not 800 MB.
         self.a = algorithm.preferred(cfg.adjacency)
@@ -103,6 +107,7 @@ class FormationNode:
                                        % (name, last.to_sec(), stamp.to_sec()))
             self.positions[i] = (p.x, p.y)
             self.stamps[i] = stamp
+            self.arrived[i] = time.monotonic()
 
     def _seen(self):
         """Under the lock: index -> position of every agent whose pose is in."""
@@ -122,8 +127,10 @@ class FormationNode:
         with self.lock:
             changed = self._check_time(now)
             waiting = [self.cfg.agents[i] for i, s in enumerate(self.stamps) if s is None]
+            wall = time.monotonic()
             silent = [(self.cfg.agents[i], (now - s).to_sec()) for i, s in enumerate(self.stamps)
-                      if s is not None and (now - s).to_sec() > self.cfg.stale_timeout]
+                      if s is not None and silence.silent((now - s).to_sec(), wall - self.arrived[i],
+                                                          self.cfg.stale_timeout)]
             changed |= self._track_agents(waiting, silent)
             if waiting or silent:
                 goals = None

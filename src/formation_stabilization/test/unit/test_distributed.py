@@ -243,6 +243,29 @@ def test_agent_stops_for_a_silent_neighbour_and_resumes():
     assert ag.silent(2.6) == [] and ag.goal(2.6)[0] is not None
 
 
+def test_a_pose_that_only_lags_a_free_running_clock_is_not_silence():
+    """Silent means stale in ROS time and nothing come for as long in wall time (the turtle1
+    stall: the simulator running free at start-up, a pose 25 ms late was 2 s old)."""
+    from formation_stabilization.monitor import Monitor
+    ag = _agent('turtle0', stale_timeout=2.0)
+    ag.follow('square', 0.0, NAMES, SQUARE.reshape(-1).tolist(), 0)
+    m = Monitor(NAMES, tolerance=0.1, stale_timeout=2.0)
+    m.select(SQUARE, 0.0, counted=False)
+    for k, name in enumerate(NAMES):
+        ag.pose(name, 5.0 + k, 5.0, 0.0, wall=100.0)     # ROS time 0 s, come at wall 100 s
+        m.pose(k, 5.0 + k, 5.0, 0.0, wall=100.0)
+    # ROS time ran 3 s ahead (a free-running simulator) in 0.03 s of wall time: not silent
+    assert ag.silent(3.0, 100.03) == [] and ag.goal(3.0, 100.03)[0] is not None
+    assert m.silent(3.0, 100.03) == [] and m.step(3.0, 100.03) == ['started']
+    # 2.5 s of wall time with nothing: silent, named, no goal
+    assert [s[0] for s in ag.silent(3.0, 102.5)] == NAMES and ag.goal(3.0, 102.5) == (None, None)
+    assert m.silent(3.0, 102.5) == NAMES
+    # wall time alone (ROS time stopped: a paused simulator) is not silence either
+    assert ag.silent(1.0, 200.0) == [] and m.silent(1.0, 200.0) == []
+    ag.set_paused(True)
+    assert ag.goal(3.0, 100.03)[0] is not None and ag.goal(3.0, 102.5) == (None, None)
+
+
 def test_a_paused_agent_holds_where_it_was_and_resumes_equation_1():
     """set_paused(True): the goal is the robot's position when the pause came, whatever it and
     its neighbours do next, a silent neighbour included; only its own pose going stale stops
