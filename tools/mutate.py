@@ -131,6 +131,12 @@ MUTANTS = [
            '    return age > timeout',
            ['src/formation_common/test/unit/test_silence.py', T_DIST],
            'silence is a ROS-time timeout alone, for the agents, the coordinator and the emergency stop'),
+    mutant('sim_undriven_not_held', 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/step_loop.py',
+           'slow = undriven if len(pacer.ever) < len(world.turtles) else asked',
+           'slow = asked',
+           ['rostest:headless_turtlesim undriven.test'],
+           'the simulator runs free while a turtle has had no cmd_vel: a team being spawned is '
+           'simulated at 80x and more for nothing, the start-up slower'),
     mutant('ctl_accepts_stale_goal', FRESH,
            '            if age > self.timeout:\n                states[kind] = (STALE, age)',
            '            if age > 10 * self.timeout:\n                states[kind] = (STALE, age)',

@@ -15,6 +15,11 @@ Private parameters:
       it to the drivers' control period (formation.launch: 0.05, the controllers' 20 Hz).
   ~pace_timeout (float, wall s, 1.0): stop waiting for a turtle whose commands have not come
       for this long (a paused or dead driver) until its next command.
+  ~undriven_real_time_factor (float, 0 = off): with pacing on, while a turtle has had no
+      cmd_vel yet, step no faster than this times real time (nor faster than ~real_time_factor
+      asks). A team still being spawned is not paced by its drivers, and a simulator running
+      free there, at 80x and more, only takes the CPU the start-up needs: formation.launch sets
+      1 (100 turtles: start-up 32 s free, 16 s at 1x; doc/pacing.md).
   ~publish_period (float s of simulated time, 0 = every step, turtlesim's): with /use_sim_time
       true, publish /clock and every turtle's pose and color_sensor only at the first step at
       or after each multiple of this (the steps stay 16 ms; a pose is the turtle's latest). Set
@@ -146,6 +151,10 @@ def main():
         pace_timeout = rospy.get_param('~pace_timeout', 1.0)
         if isinstance(pace_timeout, bool) or not valid(pace_timeout) or float(pace_timeout) <= 0:
             raise ConfigError('~pace_timeout must be a finite number of seconds > 0, got %r' % (pace_timeout,))
+        undriven = rospy.get_param('~undriven_real_time_factor', 0.0)
+        if isinstance(undriven, bool) or not valid(undriven) or float(undriven) < 0:
+            raise ConfigError('~undriven_real_time_factor must be a finite number >= 0 (0: off), got %r'
+                              % (undriven,))
         publish_period = rospy.get_param('~publish_period', 0.0)
         if isinstance(publish_period, bool) or not valid(publish_period) or float(publish_period) < 0:
             raise ConfigError('~publish_period must be a finite number of seconds >= 0 (0: every step), '
@@ -179,16 +188,19 @@ def main():
     team = TeamPosesPublisher(float(team_rate)) if float(team_rate) > 0 else None
     world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team,
                   base_fig, noise_seed)
-    loop = StepLoop(world, float(factor), stop, float(publish_period) if sim_time else 0.0)
+    loop = StepLoop(world, float(factor), stop, float(publish_period) if sim_time else 0.0,
+                    undriven_factor=float(undriven) if pacer else 0.0)
     rospy.loginfo('Starting turtlesim with node name %s (%s)' % (rospy.get_name(), internals.describe()))
     if sim_time:
         rospy.loginfo('Simulated time: publishing /clock, %s%s' % (
             'as fast as possible' if factor == 0 else '%gx real time' % factor,
             ', paced to within %d steps of every driven turtle\'s last cmd_vel' % pacer.lead
             if pacer else '') + (', /clock and poses every %g s' % float(publish_period)
-                                 if float(publish_period) > 0 else ''))
+                                 if float(publish_period) > 0 else '')
+            + (', at most %gx real time while a turtle has had no cmd_vel' % loop.undriven_factor
+               if loop.undriven_factor else ''))
     else:
-        for name in ('~real_time_factor', '~pace', '~publish_period'):
+        for name in ('~real_time_factor', '~pace', '~publish_period', '~undriven_real_time_factor'):
             if rospy.has_param(name):
                 rospy.logwarn('%s is ignored: /use_sim_time is not true, so turtlesim runs on wall '
                               'time at 1x' % name)

@@ -54,11 +54,13 @@ class Pacer:
         self.limits = {}                         # key -> last step it allows
         self.blocked = {}                        # key -> (limit it blocked at, wall time it started)
         self.floor = math.inf                    # <= every limit: below it no wait is needed
+        self.ever = set()                        # every key that has had a command (until forgotten)
 
     def commanded(self, key, step):
         """A command for ``key`` arrived while the simulator was at ``step``."""
         limit = step + self.lead
         with self.cond:
+            self.ever.add(key)
             self.limits[key] = limit
             if limit < self.floor:
                 self.floor = limit
@@ -69,6 +71,7 @@ class Pacer:
         with self.cond:
             self.limits.pop(key, None)
             self.blocked.pop(key, None)
+            self.ever.discard(key)
             self.cond.notify()
 
     def wake(self):

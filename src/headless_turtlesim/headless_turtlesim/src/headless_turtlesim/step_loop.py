@@ -13,9 +13,11 @@ from headless_turtlesim.pacing import STEP_NS, publish_due, publish_every_ns
 class StepLoop:
     """The thread that ticks a World: 16 ms wall-clock ticks, or sim-time steps paced to a factor."""
 
-    def __init__(self, world, real_time_factor, stop, publish_period=0.0):
+    def __init__(self, world, real_time_factor, stop, publish_period=0.0, undriven_factor=0.0):
         self.world = world
         self.factor = real_time_factor
+        # with pacing: no faster than this while a turtle is not driven (0: no such limit)
+        self.undriven_factor = undriven_factor
         self.every_ns = publish_every_ns(publish_period)   # 0: /clock and poses every step
         self.stop = stop             # set by shutdown(); the world's handoff gives up on it too
         self.clock_pub = None
@@ -74,7 +76,9 @@ class StepLoop:
 
     def _loop_sim(self):
         world = self.world
-        period = DT / self.factor if self.factor > 0 else 0.0
+        asked = DT / self.factor if self.factor > 0 else 0.0
+        undriven = DT / self.undriven_factor if self.undriven_factor > 0 else 0.0
+        period = asked
         t0, k0 = time.monotonic(), 0
         clock = self.clock_msg       # the last /clock published (what a stalled wait publishes again)
         pacer, set_time, every_ns = world.pacer, world.internals.set_time, self.every_ns
@@ -101,6 +105,13 @@ class StepLoop:
                 clock.clock = now
                 self.clock_pub.publish(clock)
             world.tick(world.sim_now, publish=due)
+            if undriven > asked:
+                # a turtle that has had no command yet (a team still being spawned): nothing
+                # paces the simulator for it, so the wall clock does (pacer.ever: the turtles
+                # that have had one, a subset of world.turtles)
+                slow = undriven if len(pacer.ever) < len(world.turtles) else asked
+                if slow != period:
+                    period, t0, k0 = slow, time.monotonic(), world.step_count
             if period:
                 delay = t0 + (world.step_count - k0) * period - time.monotonic()
                 if delay > 0:

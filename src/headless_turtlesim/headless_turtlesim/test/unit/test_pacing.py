@@ -180,3 +180,16 @@ def test_publish_due_is_every_step_by_default_and_the_first_step_of_each_period_
     # integer arithmetic: exact after 10**8 steps (18.5 simulated days) as at the start
     big = 10 ** 8 * 5   # 8e6 s, a multiple of 0.05 s, at step 5e8
     assert publish_due(big, every) and not publish_due(big + 1, every)
+
+
+def test_ever_holds_the_turtles_that_have_had_a_command_until_forgotten():
+    """What ~undriven_real_time_factor counts (step_loop): a turtle released by the timeout has
+    had a command all the same; a killed one is forgotten."""
+    p = Pacer(0.05, DT, timeout=0.01)
+    assert p.ever == set()
+    p.commanded('a', 0)
+    p.commanded('b', 0)
+    p.wait(10, lambda k: True, threading.Event(), poll=0.001)   # both released by the timeout
+    assert p.driven() == [] and p.ever == {'a', 'b'}
+    p.forget('a')
+    assert p.ever == {'b'}
