@@ -57,7 +57,7 @@
     <param name="pace_timeout" value="5.0"/>
     <!-- ... and no faster than real time while a turtle has had no cmd_vel yet (the team being
          spawned): nothing paces the simulator for it, and running free there (80x and more at
-         100 turtles) took the start-up's CPU: 32 s of start-up against 16 s (doc/pacing.md) -->
+         100 turtles) took the start-up's CPU: four turtles start in 5.3-5.4 s against 6.4-7.0 s (doc/pacing.md) -->
     <param name="undriven_real_time_factor" value="1.0"/>
     <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours -->
     <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') else 0.0)"/>

@@ -2,8 +2,8 @@
 node, the coordinator, each formation agent, the emergency stop). ROS-free.
 
 A pose older than the timeout in ROS time is not enough: under simulated time at
-``real_time_factor:=0`` the simulator runs free until the first robot is driven (nothing paces
-it while the team starts up), at a hundred times real time and more, and a robot_pose delivered
+``real_time_factor:=0`` nothing but the turtles already driven paces the simulator while the
+team starts up, and it runs at a hundred times real time and more; a robot_pose delivered
 25 ms late is then 2 s old in ROS time although its stream never stopped (the "turtle1 stall" of
 the 50- and 100-turtle runs: turtle1, the one turtle that exists from the start, was reported
 silent again and again while the others were spawned). So a stream is silent when its latest

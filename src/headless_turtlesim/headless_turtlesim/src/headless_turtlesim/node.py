@@ -19,7 +19,7 @@ Private parameters:
       cmd_vel yet, step no faster than this times real time (nor faster than ~real_time_factor
       asks). A team still being spawned is not paced by its drivers, and a simulator running
       free there, at 80x and more, only takes the CPU the start-up needs: formation.launch sets
-      1 (100 turtles: start-up 32 s free, 16 s at 1x; doc/pacing.md).
+      1 (four turtles: start-up 6.4-7.0 s free, 5.3-5.4 s held; doc/pacing.md, section 7).
   ~publish_period (float s of simulated time, 0 = every step, turtlesim's): with /use_sim_time
       true, publish /clock and every turtle's pose and color_sensor only at the first step at
       or after each multiple of this (the steps stay 16 ms; a pose is the turtle's latest). Set
