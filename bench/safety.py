@@ -204,23 +204,24 @@ def qp_cost(seed=0):
 
 
 def robot_qp_cost(seed=0):
-    """Median and worst us per QP of the per-robot filter's exact solver (qp.nearest_2d) and of
-    cvxopt (qp.nearest, the solver it had), side by side on the QPs of one swap8 run of RobotTeam,
-    and the largest distance between their answers."""
+    """Median and worst us per QP of the per-robot filter's exact solver (qp.nearest_2d, on the
+    rows qp.nearest_rows was given) and of cvxopt (qp.nearest, the solver it had), side by side
+    on the QPs of one swap8 run of RobotTeam, and the largest distance between their answers."""
     problems = []
-    keep = qp.nearest_2d
+    keep = qp.nearest_rows
 
-    def recording(u0, g, b, tol=1e-9):
-        problems.append((np.array(u0, float), np.array(g, float), np.array(b, float)))
-        return keep(u0, g, b, tol)
-    qp.nearest_2d = recording
+    def recording(ux, uy, rows, tol=1e-9):
+        problems.append((np.array([ux, uy]), np.array([r[:2] for r in rows], float).reshape(-1, 2),
+                         np.array([r[2] for r in rows], float)))
+        return keep(ux, uy, rows, tol)
+    qp.nearest_rows = recording
     try:
         start, a, steps = scenario('swap8', seed)
         closed_loop.run(start, a, steps, safety=RobotTeam(ARENA, len(start)))
     finally:
-        qp.nearest_2d = keep
+        qp.nearest_rows = keep
     out, answers = {}, {}
-    for name, solve in (('exact (nearest_2d)', lambda u, g, b: keep(u, g, b)),
+    for name, solve in (('exact (nearest_2d)', qp.nearest_2d),
                         ('cvxopt (nearest)', lambda u, g, b: qp.nearest(u, g, b))):
         ts, answers[name] = [], []
         for u, g, b in problems:

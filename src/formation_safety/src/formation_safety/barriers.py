@@ -36,12 +36,17 @@ def star_pairs(k):
     return pairs
 
 
+# the inward normals of the four walls, in the order of Barriers.wall_h: x >= xmin, x <= xmax,
+# y >= ymin, y <= ymax
+WALL_NORMALS = ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0))
+
+
 @functools.lru_cache(maxsize=None)
 def wall_rows(n):
     """(robot index (4n,), inward normal (4n, 2)) of the four walls of n points (cached,
-    read-only): x >= xmin, x <= xmax, y >= ymin, y <= ymax."""
+    read-only), in the order of WALL_NORMALS."""
     idx = np.repeat(np.arange(n), 4)
-    normals = np.tile(np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]]), (n, 1))
+    normals = np.tile(np.array(WALL_NORMALS), (n, 1))
     idx.flags.writeable = normals.flags.writeable = False
     return idx, normals
 
@@ -72,6 +77,8 @@ class Barriers:
         self.max_point_speed = math.hypot(self.max_linear, self.max_angular * self.look_ahead)
         # a violated pair separates at this look-ahead point speed: any direction can do it
         self.separation_speed = 0.5 * min(self.max_linear, self.max_angular * self.look_ahead)
+        # the fastest a pair's points can close on each other: both move
+        self.pair_reach = 2.0 * self.max_point_speed
 
     def pair_barriers(self, points, ages=None):
         """h_ij for i < j: (pairs (k, 2) int, h (k,)). ``ages`` (n,) s of each robot's pose:
@@ -93,35 +100,56 @@ class Barriers:
         ds = self.point_distance if extra is None else self.point_distance + np.asarray(extra, float)
         return star_pairs(k), (d * d).sum(axis=1) - ds ** 2
 
+    def wall_h(self, x, y):
+        """The four walls' barriers h (WALL_NORMALS' order) of a point (x, y): floats, or arrays of
+        many points' coordinates."""
+        xmin, ymin, xmax, ymax = self.world
+        off = self.wall_margin + self.look_ahead
+        return x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off
+
     def wall_barriers(self, points):
         """(robot index, inward normal (2,), h) for every wall of every point."""
         if self.world is None:
             return np.zeros(0, int), np.zeros((0, 2)), np.zeros(0)
-        xmin, ymin, xmax, ymax = self.world
-        off = self.wall_margin + self.look_ahead
         idx, normals = wall_rows(len(points))
-        x, y = points[:, 0], points[:, 1]
-        h = np.empty((len(points), 4))
-        h[:, 0], h[:, 1], h[:, 2], h[:, 3] = x - xmin - off, xmax - x - off, y - ymin - off, ymax - y - off
-        return idx, normals, h.ravel()
+        return idx, normals, np.column_stack(self.wall_h(points[:, 0], points[:, 1])).ravel()
 
     def wall_row_active(self, hk):
         """Whether a wall barrier h_k can bind: gamma h_k below the fastest a point can move
         towards the wall (otherwise its row holds for any velocity within the caps)."""
         return self.gamma * hk < self.max_point_speed
 
+    def pair_rhs(self, dx, dy, hij, share=1.0):
+        """The right-hand side b of a pair's row -2 d^T (u_i - u_j) <= b, d = (dx, dy) = p_i - p_j,
+        for its barrier ``hij`` and the ``share`` of it these rows enforce; None when the caps
+        cannot make the row active (it holds for any velocities)."""
+        r = math.sqrt(dx * dx + dy * dy)
+        b = share * self.gamma * hij
+        # |2 d'(u_i - u_j)| <= 2 r (2 v_max): a pair that far apart cannot become active
+        if 2.0 * r * self.pair_reach <= b:
+            return None
+        if hij < 0:
+            # already too close (late poses, a robot driven by hand): ask for a separation
+            # speed the caps can give, so that the pair can recover instead of freezing
+            b = max(b, -share * r * self.separation_speed)
+        return b
+
+    def cap_rows(self, c, s):
+        """The four rows (gx, gy, b) of a robot's caps |v| <= max_linear, |w| <= max_angular on its
+        point velocity, heading (c, s) = (cos theta, sin theta): e.u and e_perp.u, both signs."""
+        lin, ang = self.max_linear, self.max_angular * self.look_ahead
+        return ((c, s, lin), (-c, -s, lin), (-s, c, ang), (s, -c, ang))
+
     def constraints(self, points, theta, free, fixed_u, pairs, hp, widx, wn, hw, shares=None):
         """Rows G, b of G u <= b over the free robots' stacked velocities; the other robots move
         with ``fixed_u``. ``shares`` (one per pair, default 1): the part of each pair's condition
         these rows enforce; the decentralised filter takes 1/2 of a pair whose other robot
         enforces the other half (Wang, Ames, Egerstedt 2017), 1 where it takes it all."""
-        # scalars, one array at the end: the per-robot filter builds these for a handful of
-        # neighbours at every command, where numpy's cost per call on arrays of two was most of it
         col = {int(k): c for c, k in enumerate(free)}
         m = 2 * len(col)
         pts = np.asarray(points, float).tolist()
         fixed = None
-        gamma, reach, sep = self.gamma, 2.0 * self.max_point_speed, self.separation_speed
+        gamma = self.gamma
         shares = [1.0] * len(hp) if shares is None else np.asarray(shares, float).tolist()
         entries, rhs = [], []            # (row, column, value) of the non-zero entries; b
         for (i, j), hij, share in zip(np.asarray(pairs, int).reshape(-1, 2).tolist(),
@@ -130,15 +158,9 @@ class Barriers:
             if ci is None and cj is None:
                 continue
             dx, dy = pts[i][0] - pts[j][0], pts[i][1] - pts[j][1]
-            r = math.sqrt(dx * dx + dy * dy)
-            b = share * gamma * hij
-            # |2 d'(u_i - u_j)| <= 2 r (2 v_max): a pair that far apart cannot become active
-            if 2.0 * r * reach <= b:
+            b = self.pair_rhs(dx, dy, hij, share)
+            if b is None:
                 continue
-            if hij < 0:
-                # already too close (late poses, a robot driven by hand): ask for a separation
-                # speed the caps can give, so that the pair can recover instead of freezing
-                b = max(b, -share * r * sep)
             row = len(rhs)
             for k, c, sign in ((i, ci, -2.0), (j, cj, 2.0)):
                 if c is not None:
@@ -156,20 +178,16 @@ class Barriers:
             row = len(rhs)
             entries += ((row, 2 * c, -nk[0]), (row, 2 * c + 1, -nk[1]))
             rhs.append(gamma * hk)
-        caps = (self.max_linear, self.max_angular * self.look_ahead)
         for c, k in enumerate(col):
-            e = (math.cos(theta[k]), math.sin(theta[k]))
-            for vec, cap in ((e, caps[0]), ((-e[1], e[0]), caps[1])):
-                for sign in (1.0, -1.0):
-                    row = len(rhs)
-                    entries += ((row, 2 * c, sign * vec[0]), (row, 2 * c + 1, sign * vec[1]))
-                    rhs.append(cap)
+            for gx, gy, cap in self.cap_rows(math.cos(theta[k]), math.sin(theta[k])):
+                row = len(rhs)
+                entries += ((row, 2 * c, gx), (row, 2 * c + 1, gy))
+                rhs.append(cap)
         g = np.zeros((len(rhs), m))
         if entries:
             r_, c_, v_ = zip(*entries)
             g[r_, c_] = v_
         return g, np.array(rhs, float)
-
     def safe(self, points, u, pairs, hp, widx, wn, hw):
         """True when velocities u already keep every barrier condition (caps not checked)."""
         if len(pairs):

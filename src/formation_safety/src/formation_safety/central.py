@@ -92,8 +92,12 @@ class SafetyFilter(Barriers):
             solved = True
             while free:
                 g, b = self.constraints(points, theta, free, fixed_u, pairs, hp, widx, wn, hw)
-                self.qps += 1
-                x = qp.nearest(u_nom[free].ravel(), g, b, self.solve_qp)
+                x = u_nom[free].ravel()
+                if not (g @ x <= b + 1e-9).all():
+                    # (a nominal that meets every row is the optimum itself; cvxopt's interior point
+                    # can stop 'unknown' at its iteration limit on one, at a worse point)
+                    self.qps += 1
+                    x = qp.nearest(x, g, b, self.solve_qp)
                 if x is not None:
                     u[free] = x.reshape(-1, 2)
                     break

@@ -38,9 +38,33 @@ HOLD_RELEASE = 0.3
 
 
 def held_still(wanted_speed, speed, min_speed=HELD_MIN_SPEED, fraction=HELD_FRACTION):
-    """(n,) bool: robots held still, from their wanted and filtered point speeds (n,)."""
-    wanted_speed, speed = np.asarray(wanted_speed, float), np.asarray(speed, float)
+    """Robots held still, from their wanted and filtered point speeds: (n,) bool of arrays (n,),
+    or a bool of two floats (one robot, the per-robot filter)."""
     return (wanted_speed > min_speed) & (speed < fraction * wanted_speed)
+
+
+def bias_limit(point_distance, bias_range):
+    """The pair barrier h below which the right-hand bias acts: the points within ``bias_range``
+    of the barrier's distance."""
+    return (point_distance + bias_range) ** 2 - point_distance ** 2
+
+
+def right_push(ux, uy, dx, dy, point_distance, bias, bias_range, turning=False, cos_th=1.0, sin_th=0.0):
+    """(ax, ay) the right-hand bias adds to one robot's wanted point velocity (ux, uy) for one
+    neighbour whose point is (dx, dy) from its own (within the bias range: ``bias_limit``); (0, 0)
+    when it does not approach it. ``turning``: the robot turns in place (wanted v <= 0), heading
+    (cos_th, sin_th), and counts as approaching a neighbour it faces (see ``right_bias``)."""
+    r = math.hypot(dx, dy)
+    if r < 1e-9:
+        return 0.0, 0.0
+    sx, sy = dx / r, dy / r
+    approach = ux * sx + uy * sy
+    if turning:
+        approach = max(approach, math.hypot(ux, uy) * (cos_th * sx + sin_th * sy))
+    if approach <= 0.0:
+        return 0.0, 0.0
+    gain = bias * min(1.0, (point_distance + bias_range - r) / bias_range) * approach
+    return gain * sy, -gain * sx
 
 
 def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=None, v=None, robots=None):
@@ -58,34 +82,24 @@ def right_bias(points, u_hat, pairs, h, point_distance, bias, bias_range, theta=
     """
     if bias == 0.0 or not len(pairs):
         return u_hat
-    # scalars: a handful of near pairs per call, where numpy's cost per call on arrays of two
-    # was most of the time (the per-robot filter calls this at every command)
     h = np.asarray(h, float)
-    near = np.flatnonzero(h < (point_distance + bias_range) ** 2 - point_distance ** 2)
+    near = np.flatnonzero(h < bias_limit(point_distance, bias_range))
     if not len(near):
         return u_hat
     turning = [False] * len(points) if v is None else (np.asarray(v, float) <= 0.0).tolist()
     pts, uh = np.asarray(points, float).tolist(), np.asarray(u_hat, float).tolist()
-    th = None if theta is None else np.asarray(theta, float)
+    th = None if theta is None else np.asarray(theta, float).tolist()
     u = np.array(u_hat, float)
     for i, j in np.asarray(pairs, int)[near].tolist():
         dx, dy = pts[j][0] - pts[i][0], pts[j][1] - pts[i][1]
-        r = math.hypot(dx, dy)
-        if r < 1e-9:
-            continue
-        nx, ny = dx / r, dy / r
-        closeness = min(1.0, (point_distance + bias_range - r) / bias_range)
-        for k, sx, sy in ((i, nx, ny), (j, -nx, -ny)):
+        for k, sign in ((i, 1.0), (j, -1.0)):
             if robots is not None and k not in robots:
                 continue
-            approach = uh[k][0] * sx + uh[k][1] * sy
-            if turning[k] and th is not None:
-                speed = math.hypot(uh[k][0], uh[k][1])
-                approach = max(approach, speed * (math.cos(th[k]) * sx + math.sin(th[k]) * sy))
-            if approach > 0.0:
-                gain = bias * closeness * approach
-                u[k, 0] += gain * sy
-                u[k, 1] -= gain * sx
+            turn = turning[k] and th is not None
+            ax, ay = right_push(uh[k][0], uh[k][1], sign * dx, sign * dy, point_distance, bias, bias_range, turn,
+                                math.cos(th[k]) if turn else 1.0, math.sin(th[k]) if turn else 0.0)
+            u[k, 0] += ax
+            u[k, 1] += ay
     return u
 
 
@@ -101,26 +115,42 @@ class Escape:
 
     def escapes(self, points, u_hat, active, now, ids):
         """Robots escaping now get, in ``u_hat``, a point velocity straight away from their nearest
-        neighbour's point at max_linear / 2; an escape ends at its time or once no neighbour is
-        within the bias range plus ESCAPE_CLEAR. (n,) bool of the robots escaping."""
+        neighbour's point at max_linear / 2 (``away``). (n,) bool of the robots escaping."""
         escaping = np.zeros(len(points), bool)
         if now is None or self.escape_after <= 0 or len(points) < 2:
             return escaping
+        pts = None
         for k, key in enumerate(ids):
-            until = self.escape_until.get(key, -math.inf)
-            if not active[k] or until <= now or until - now > self.escape_time:   # (> : time went back)
+            if not active[k]:
                 self.escape_until.pop(key, None)
                 continue
-            d = points[k] - points
-            r = np.hypot(d[:, 0], d[:, 1])
-            r[k] = math.inf
-            j = int(np.argmin(r))
-            if r[j] >= self.point_distance + self.bias_range + ESCAPE_CLEAR or r[j] < 1e-9:
-                del self.escape_until[key]            # clear of every neighbour: done
+            if key not in self.escape_until:
                 continue
-            u_hat[k] = 0.5 * self.max_linear * d[j] / r[j]
-            escaping[k] = True
+            if pts is None:
+                pts = np.asarray(points, float).tolist()
+            u = self.away(key, pts[k][0], pts[k][1], pts[:k] + pts[k + 1:], now)
+            if u is not None:
+                u_hat[k] = u
+                escaping[k] = True
         return escaping
+
+    def away(self, key, x, y, others, now):
+        """The escape velocity (ux, uy) of the robot ``key`` whose point is (x, y), away from the
+        nearest of ``others`` (a list of (x, y) points), or None when it does not escape: its
+        escape ends at its time or once no neighbour is within the bias range plus ESCAPE_CLEAR."""
+        until = self.escape_until.get(key, -math.inf)
+        if until <= now or until - now > self.escape_time:   # (> : time went back)
+            self.escape_until.pop(key, None)
+            return None
+        best, dx, dy = math.inf, 0.0, 0.0
+        for ox, oy in others:
+            r = math.hypot(x - ox, y - oy)
+            if r < best:
+                best, dx, dy = r, x - ox, y - oy
+        if best >= self.point_distance + self.bias_range + ESCAPE_CLEAR or best < 1e-9:
+            del self.escape_until[key]            # clear of every neighbour: done
+            return None
+        return 0.5 * self.max_linear * dx / best, 0.5 * self.max_linear * dy / best
 
     def note_held(self, u_want, u, active, escaping, now, ids):
         """Starts the escape of every robot held still for escape_after s while it wants to move
@@ -129,15 +159,20 @@ class Escape:
         held = held_still(wanted, speed) & active & ~escaping
         still = held_still(wanted, speed, fraction=HOLD_RELEASE) & active & ~escaping
         for k, key in enumerate(ids):
-            if held[k] or (still[k] and key in self.held_since):
-                since = self.held_since.setdefault(key, now)
-                if since > now:                       # time went back
-                    since = self.held_since[key] = now
-                if self.escape_after > 0 and now - since >= self.escape_after:
-                    self.escape_until[key] = now + self.escape_time
-                    del self.held_since[key]
-            else:
-                self.held_since.pop(key, None)
+            self.note(key, held[k], still[k], now)
+
+    def note(self, key, held, still, now):
+        """One robot's step for ``note_held``: ``held`` under HELD_FRACTION of its wanted speed,
+        ``still`` under HOLD_RELEASE (both False while it escapes)."""
+        if held or (still and key in self.held_since):
+            since = self.held_since.setdefault(key, now)
+            if since > now:                       # time went back
+                since = self.held_since[key] = now
+            if self.escape_after > 0 and now - since >= self.escape_after:
+                self.escape_until[key] = now + self.escape_time
+                del self.held_since[key]
+        else:
+            self.held_since.pop(key, None)
 
 
 class Blocked:

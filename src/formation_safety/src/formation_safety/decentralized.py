@@ -25,10 +25,9 @@ import numpy as np
 from formation_common.params import positive_numbers, settings
 
 from formation_safety import qp
-from formation_safety.barriers import Barriers
-from formation_safety.deadlock import Escape, held_still, right_bias
+from formation_safety.barriers import WALL_NORMALS, Barriers
+from formation_safety.deadlock import HOLD_RELEASE, Escape, bias_limit, held_still, right_push
 from formation_safety.defaults import DEFAULTS, escape_time, validate
-from formation_safety.unicycle import look_ahead_points, to_point_velocity, to_unicycle
 
 SELF = '.self'   # the robot's own key in the escape's state (no ROS name starts with a dot)
 COOPERATING = 0.5   # the share of a pair's condition a robot takes when its neighbour takes the rest
@@ -88,97 +87,77 @@ class RobotFilter(Barriers):
         """One step: ``pose`` (x, y, theta) of this robot, ``wanted`` (v, w), ``neighbours`` a
         list of (x, y, theta, age s) of the others (any number: those beyond ``range`` are left
         out), ``now`` s of any clock (turns on the escape and the held time), ``pose_age`` s of
-        this robot's own pose. Returns a RobotResult."""
-        wanted = np.asarray(wanted, float).reshape(2)
+        this robot's own pose. Returns a RobotResult.
+
+        Past the choice of the neighbours in range (numpy, over the whole team), it is floats
+        throughout: a handful of rows, where numpy's cost per call on arrays of one or two was
+        most of the time (bench/robot_filter.md)."""
+        v, w = np.asarray(wanted, float).reshape(2).tolist()
         if pose_age > self.pose_timeout:
-            return RobotResult(np.zeros(2), bool(np.abs(wanted).max() > 1e-6), True, False, False, 0, math.inf)
-        me = np.asarray(pose, float).reshape(3)
+            return RobotResult(np.zeros(2), max(abs(v), abs(w)) > 1e-6, True, False, False, 0, math.inf)
+        x, y, th = np.asarray(pose, float).reshape(3).tolist()
         others = np.asarray(neighbours, float).reshape(-1, 4)
-        centre_d = np.hypot(others[:, 0] - me[0], others[:, 1] - me[1])
-        closest = float(centre_d.min()) if len(others) else math.inf
-        stale = others[:, 3] > self.pose_timeout
-        # each of the two may have moved towards the other since its pose was taken: the pair's
-        # barrier distance grows by what both could have driven (a neighbour's 50 ms old pose,
-        # 2.5 cm; a stale one's, more), and it counts from further away too
-        extra = self.max_linear * (others[:, 3] + max(0.0, float(pose_age)))
-        near = centre_d <= self.range + extra
-        others, stale, extra = others[near], stale[near], extra[near]
-        if not len(others):
-            alone = self._alone(me, wanted, now, closest)
-            if alone is not None:
-                return alone
-        poses = np.empty((len(others) + 1, 3))
-        poses[0], poses[1:] = me, others[:, :3]
-        theta = poses[:, 2]
-        points = look_ahead_points(poses, self.look_ahead)
-        n = len(poses)
-        u_want = np.zeros((n, 2))
-        u_want[0] = to_point_velocity(theta[:1], wanted[:1], wanted[1:], self.look_ahead)[0]
-        u_hat = u_want.copy()
-        active = np.zeros(n, bool)
-        active[0] = True
-        ids = [SELF] + [('n', k) for k in range(n - 1)]
-        escaping = self.escape.escapes(points, u_hat, active, now, ids)
-        pairs, hp = self.neighbour_barriers(points, extra)
-        widx, wn, hw = self.wall_barriers(points[:1])
-        v_nom = np.zeros(n)
-        v_nom[0] = wanted[0]
-        v_nom[escaping] = 1.0
-        u_nom = right_bias(points, u_hat, pairs, hp, self.point_distance, self.bias, self.bias_range, theta, v_nom,
-                           robots=(0,))
-        shares = np.where(stale, 1.0, COOPERATING)
-        g, b = self.constraints(points, theta, [0], np.zeros((n, 2)), pairs, hp, widx, wn, hw, shares)
-        u, stopped, solved = u_nom[0], False, False
-        if not escaping[0] and (g @ u_nom[0] <= b + 1e-9).all():
-            pass
-        else:
+        closest, near = math.inf, []
+        if len(others):
+            centre_d = np.hypot(others[:, 0] - x, others[:, 1] - y)
+            closest = float(centre_d.min())
+            # each of the two may have moved towards the other since its pose was taken: the pair's
+            # barrier distance grows by what both could have driven (a neighbour's 50 ms old pose,
+            # 2.5 cm; a stale one's, more), and it counts from further away too
+            extra = self.max_linear * (others[:, 3] + max(0.0, float(pose_age)))
+            keep = centre_d <= self.range + extra
+            if keep.any():
+                near = np.column_stack((others[keep], extra[keep])).tolist()
+        l = self.look_ahead
+        c, s = math.cos(th), math.sin(th)
+        px, py = x + l * c, y + l * s                            # the look-ahead point
+        wx, wy = v * c - w * l * s, v * s + w * l * c            # its wanted velocity
+        points = [(ox + l * math.cos(oth), oy + l * math.sin(oth)) for ox, oy, oth, _, _ in near]
+        escaping = False
+        ux, uy = wx, wy
+        if near and now is not None and self.escape_after > 0:
+            away = self.escape.away(SELF, px, py, points, now)
+            if away is not None:
+                (ux, uy), escaping = away, True
+        # every neighbour's barrier, this robot's share of its row; the right-hand bias
+        rows = []
+        nx, ny = ux, uy
+        limit = bias_limit(self.point_distance, self.bias_range)
+        turning = (1.0 if escaping else v) <= 0.0
+        for (qx, qy), (_, _, _, age, more) in zip(points, near):
+            dx, dy = px - qx, py - qy
+            ds = self.point_distance + more
+            h = dx * dx + dy * dy - ds * ds
+            if self.bias != 0.0 and h < limit:
+                ax, ay = right_push(ux, uy, -dx, -dy, self.point_distance, self.bias, self.bias_range, turning, c, s)
+                nx, ny = nx + ax, ny + ay
+            b = self.pair_rhs(dx, dy, h, 1.0 if age > self.pose_timeout else COOPERATING)
+            if b is not None:
+                rows.append((-2.0 * dx, -2.0 * dy, b))
+        if self.world is not None:
+            for (wnx, wny), hk in zip(WALL_NORMALS, self.wall_h(px, py)):
+                if self.wall_row_active(hk):
+                    rows.append((-wnx, -wny, self.gamma * hk))
+        rows.extend(self.cap_rows(c, s))
+        stopped, solved = False, False
+        if escaping or not all(gx * nx + gy * ny <= b + 1e-9 for gx, gy, b in rows):
             solved = True
             self.qps += 1
-            x = qp.nearest_2d(u_nom[0], g, b)   # exact: its two variables
-            if x is None:
-                u, stopped = np.zeros(2), True
+            best = qp.nearest_rows(nx, ny, rows)   # exact: its two variables
+            if best is None:
+                nx, ny, stopped = 0.0, 0.0, True
             else:
-                u = x
-        v, w = to_unicycle(theta[:1], u.reshape(1, 2), self.look_ahead)
-        cmd = np.array([float(v[0]), float(w[0])])
-        if stopped:
-            cmd[:] = 0.0
+                nx, ny = best
+        cmd = np.array([0.0, 0.0] if stopped else [c * nx + s * ny, (-s * nx + c * ny) / l])   # to_unicycle
         if now is not None:
-            self.escape.note_held(u_want[:1], u.reshape(1, 2), active[:1], escaping[:1], now, ids[:1])
-            held = bool(held_still([math.hypot(*u_want[0])], [math.hypot(*u)])[0]) and not escaping[0]
+            wanted_speed, speed = math.hypot(wx, wy), math.hypot(nx, ny)
+            held = held_still(wanted_speed, speed) and not escaping
+            still = held_still(wanted_speed, speed, fraction=HOLD_RELEASE) and not escaping
+            self.escape.note(SELF, held, still, now)
             self.held_since = (self.held_since if self.held_since is not None and self.held_since <= now
                                else now) if held else None
-        acted = bool(np.abs(cmd - wanted).max() > 1e-6)
-        return RobotResult(cmd, acted, stopped, solved, bool(escaping[0]), n - 1, closest)
-
-    def _alone(self, me, wanted, now, closest):
-        """The result of ``filter`` for a robot with no neighbour in range, when no wall's row
-        can be active and the wanted command is within the caps: the wanted command itself,
-        computed with the same arithmetic as the full path (the same floats), without building
-        the QP. None when a wall or a cap may act (the full path decides). Most calls of a
-        spread-out team are these (87 % in series 1): 77 us a call on average there, against
-        237 us with the full path (numpy's overhead on arrays of one; doc/pacing.md, 2026-12-19;
-        the full path has been made cheaper since: bench/robot_filter.md)."""
-        c, s = np.cos(me[2]), np.sin(me[2])
-        l = self.look_ahead
-        if self.world is not None:
-            xmin, ymin, xmax, ymax = self.world
-            off = self.wall_margin + l
-            px, py = me[0] + l * c, me[1] + l * s
-            # wall_barriers' h of each wall, in scalars (numpy's overhead on arrays of one is most
-            # of what this saves); the nearest wall decides, by constraints()' own rule
-            if self.wall_row_active(min(px - xmin - off, xmax - px - off, py - ymin - off, ymax - py - off)):
-                return None
-        v, w = wanted[0], wanted[1]
-        ux, uy = v * c - w * l * s, v * s + w * l * c          # to_point_velocity
-        along, across = c * ux + s * uy, -s * ux + c * uy       # the cap rows: e.u and e_perp.u
-        if abs(along) > self.max_linear + 1e-9 or abs(across) > self.max_angular * l + 1e-9:
-            return None
-        if now is not None:                  # not held (it moves as it wants): Escape.note_held
-            self.escape.held_since.pop(SELF, None)
-            self.held_since = None
-        cmd = np.array([float(along), float(across / l)])      # to_unicycle
-        return RobotResult(cmd, bool(np.abs(cmd - wanted).max() > 1e-6), False, False, False, 0, closest)
+        acted = max(abs(cmd[0] - v), abs(cmd[1] - w)) > 1e-6
+        return RobotResult(cmd, bool(acted), stopped, solved, escaping, len(near), closest)
 
     def blocked_for(self, now):
         """s this robot has been held still although it wants to move (0: it is not)."""

@@ -68,14 +68,20 @@ def nearest_2d(u0, g, b, tol=1e-9):
     point stopped 'unknown' on two robots by a wall (see solve_cvxopt), and costs far more per
     call (doc/measurements.md has the side-by-side figures)."""
     u0 = np.asarray(u0, float).reshape(2)
-    ux, uy = float(u0[0]), float(u0[1])
-    # scalars: a handful of rows (the caps, a wall or two, the neighbours in range), where
-    # numpy's cost per call on arrays this small was most of the time
     rows = [(gx, gy, bb) for (gx, gy), bb in zip(np.asarray(g, float).reshape(-1, 2).tolist(),
                                                   np.asarray(b, float).reshape(-1).tolist())]
+    x = nearest_rows(float(u0[0]), float(u0[1]), rows, tol)
+    return None if x is None else np.array(x)
+
+
+def nearest_rows(ux, uy, rows, tol=1e-9):
+    """``nearest_2d`` in floats: the point (x, y) closest to (ux, uy) with gx x + gy y <= b for
+    every row (gx, gy, b) of the list ``rows``, or None. The per-robot filter builds its handful
+    of rows (the caps, a wall or two, the neighbours in range) as floats, where numpy's cost per
+    call on arrays this small was most of the time."""
     viol = [gx * ux + gy * uy > bb + tol * (1.0 + abs(bb)) for gx, gy, bb in rows]
     if not any(viol):
-        return u0.copy()
+        return ux, uy
     kept, kept_viol = [], []
     for (gx, gy, bb), bad in zip(rows, viol):
         n2 = gx * gx + gy * gy
@@ -117,7 +123,7 @@ def nearest_2d(u0, g, b, tol=1e-9):
         if _meets(kept, x, y, tol):
             best = (x, y)
             break
-    return None if best is None else np.array(best)
+    return best
 
 
 def _meets(rows, x, y, tol):

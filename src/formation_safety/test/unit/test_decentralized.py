@@ -198,24 +198,33 @@ def test_the_exact_qp_edge_cases():
     assert qp.nearest_2d([0.0, 0.0], [[0.0, 0.0]], [-1.0]) is None
 
 
-def test_a_robot_alone_gets_exactly_what_the_full_qp_path_gives():
-    """RobotFilter._alone (no neighbour in range, no wall row active, the command within the caps)
-    returns the very floats the full path computes: poses all over the arena (near the walls
-    too, where it must step aside), commands within and beyond the caps, a neighbour far off,
-    the held time and the escape's state kept the same."""
-    rng = np.random.default_rng(7)
-    fast, full = RobotFilter(ARENA), RobotFilter(ARENA)
-    full._alone = lambda *args: None           # the full path every time
-    took = 0
-    for k in range(3000):
-        pose = (rng.uniform(0.0, WORLD), rng.uniform(0.0, WORLD), rng.uniform(-math.pi, math.pi))
-        wanted = (rng.uniform(-0.6, 0.6), rng.uniform(-1.8, 1.8))
-        far = [(pose[0] + 5.0, pose[1], 0.0, 0.0)] if k % 3 == 0 else []
-        a, b = (f.filter(pose, wanted, far, now=0.05 * k) for f in (fast, full))
-        assert np.array_equal(a.cmd, b.cmd), (pose, wanted, a.cmd, b.cmd)
-        assert (a.acted, a.stopped, a.solved, a.escaping, a.neighbours, a.closest) == \
-            (b.acted, b.stopped, b.solved, b.escaping, b.neighbours, b.closest)
-        assert fast.held_since == full.held_since and fast.escape.held_since == full.escape.held_since
-        took += fast._alone(np.asarray(pose, float), np.asarray(wanted, float), None, math.inf) is not None
-    assert fast.qps == full.qps
-    assert 500 < took < 2900                    # both ways were taken: the shortcut and the full path
+def test_a_robot_beside_a_stale_neighbour_gets_what_the_central_filter_gives_it():
+    """The per-robot filter and the central one share the barrier terms (formation_safety.barriers
+    and deadlock): a robot whose only neighbour is stale takes the whole pair, as the central
+    filter's active robot does beside a robot it does not control (held at u = 0), with the same
+    inflation by the neighbour's age, the same walls, caps, right-hand bias and escape. Random
+    pairs close together and by the walls, commands within the caps (the central filter passes
+    a safe command beyond them as it is); the central filter's QP is cvxopt's (interior point),
+    so the two agree to its tolerance."""
+    rng = np.random.default_rng(11)
+    robot = RobotFilter(ARENA, pose_timeout=0.5)
+    central = SafetyFilter(ARENA)
+    acted = 0
+    for k in range(600):
+        me = (rng.uniform(0.2, WORLD - 0.2), rng.uniform(0.2, WORLD - 0.2), rng.uniform(-math.pi, math.pi))
+        r, a = rng.uniform(0.45, 1.6), rng.uniform(-math.pi, math.pi)
+        other = (me[0] + r * math.cos(a), me[1] + r * math.sin(a), rng.uniform(-math.pi, math.pi))
+        wanted = (rng.uniform(-DEFAULTS['max_linear'], DEFAULTS['max_linear']),
+                  rng.uniform(-DEFAULTS['max_angular'], DEFAULTS['max_angular']))
+        age = rng.uniform(0.6, 1.5)
+        now = 0.05 * k
+        mine = robot.filter(me, wanted, [other + (age,)], now=now)
+        theirs = central.filter([me, other], [wanted, (0.0, 0.0)], active=[True, False], now=now,
+                                ages=[0.0, age])
+        assert mine.stopped == (0 in theirs.stopped), (me, other, wanted)
+        # cvxopt's tolerance on the point velocity (m/s); w is that over the look-ahead distance
+        assert np.all(np.abs(mine.cmd - theirs.cmd[0]) <= [2e-4, 2e-4 / DEFAULTS['look_ahead']]), \
+            (me, other, wanted, age, mine.cmd, theirs.cmd[0])
+        assert mine.escaping == (0 in theirs.escaping)
+        acted += mine.acted
+    assert 100 < acted < 590                       # the filter acted on many, not on all
