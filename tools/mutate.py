@@ -131,6 +131,18 @@ MUTANTS = [
            '    return age > timeout',
            ['src/formation_common/test/unit/test_silence.py', T_DIST],
            'silence is a ROS-time timeout alone, for the agents, the coordinator and the emergency stop'),
+    mutant('throttle_in_ros_time', 'src/formation_common/src/formation_common/throttle.py',
+           '_SHARED = Throttle()\n',
+           "_SHARED = Throttle(lambda: __import__('rospy').get_time())\n",
+           ['rostest:formation_stabilization fast_clock.test'],
+           'the throttled log lines count ROS time, as rospy\'s logwarn_throttle: under a 50x clock a '
+           '5 s throttle lets a line through ten times a wall second'),
+    mutant('throttle_one_period_for_all_keys', 'src/formation_common/src/formation_common/throttle.py',
+           '            self.next[key] = now + float(period)\n',
+           '            self.next = dict.fromkeys(list(self.next) + [key], now + float(period))\n',
+           ['src/formation_common/test/unit/test_throttle.py'],
+           'one period for every key, as rospy\'s throttle per line of code: one robot\'s warning hides '
+           'another\'s'),
     mutant('sim_undriven_not_held', 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/step_loop.py',
            'slow = undriven if len(pacer.ever) < len(world.turtles) else asked',
            'slow = asked',

@@ -9,7 +9,8 @@ although no stream ever stops. Before formation_common.silence the node named th
 stopped its goals again and again (what the 50- and 100-turtle runs showed as turtle1's
 "stall": the one turtle that exists from the simulator's start, while the others were spawned).
 Then one stream really stops for 3.5 s of wall time: that robot is named silent and the goals
-stop; it speaks again and they resume."""
+stop, and the reminder of it is throttled in wall time, not in the fast clock's time
+(formation_common.throttle); it speaks again and they resume."""
 import threading
 import time
 import unittest
@@ -26,6 +27,7 @@ START = [(1.0, 2.0), (8.5, 1.5), (6.0, 9.0), (2.5, 7.0)]
 CLOCK_STEP, CLOCK_WALL = 0.5, 0.01      # s of ROS time per /clock, wall s between them: 50x
 POSE_WALL = 0.1                          # wall s between poses: 5 s of ROS time
 STALL = 'no robot_pose for more than'
+REPEAT = 'goals stopped: silent agents'   # the node's throttled reminder while a robot is silent
 
 
 class FastClock(unittest.TestCase):
@@ -118,6 +120,12 @@ class FastClock(unittest.TestCase):
             stopped = time.monotonic()
             time.sleep(1.0)
             self.assertLessEqual(len(self.since(self.goals, stopped + 0.2)), 1, 'goals kept coming with turtle2 silent')
+            # the repeat of that warning is throttled to 5 s of wall time, not of the 50x clock
+            # (rospy's logwarn_throttle: ten a wall second)
+            repeats = [m for _, _, m in self.since(self.logs, t1) if REPEAT in m]
+            took = time.monotonic() - t1
+            self.assertLessEqual(len(repeats), 1 + took / 5.0, '"%s" %d times in %.1f wall s: throttled in ROS '
+                                 'time' % (REPEAT, len(repeats), took))
         finally:
             with self.lock:
                 self.quiet.clear()

@@ -32,7 +32,6 @@ neighbour's, at each command) and ~blocked (std_msgs/Bool, latched).
 import math
 import sys
 import threading
-import time
 
 import numpy as np
 import rospy
@@ -43,6 +42,7 @@ from formation_common.tick import loop_publisher
 
 from formation_common import params as checks
 from formation_common.geometry import planar_pose
+from formation_common.throttle import every
 from formation_msgs.msg import TeamPoses
 from formation_safety.decentralized import RobotFilter
 from formation_safety.defaults import read_params as filter_params, validate
@@ -66,15 +66,13 @@ class TeamCache:
         # robot_nodes' time at 100 turtles (py-spy, 2026-12-24)
         self.index = {}
         self.table = np.zeros((0, 4))
-        self._next_warn = 0.0
         self.sub = rospy.Subscriber(topic, TeamPoses, self.on_team, queue_size=1) if subscribe else None
 
     def on_team(self, msg):
         if msg.header.frame_id.lstrip('/') != self.frame_id or not (len(msg.names) == len(msg.poses) == len(msg.stamps)):
-            if time.monotonic() >= self._next_warn:
-                self._next_warn = time.monotonic() + LOG_PERIOD
-                rospy.logwarn('%s: ignoring a team_poses in frame %r, or with %d names, %d poses and %d stamps'
-                              % (self.label, msg.header.frame_id, len(msg.names), len(msg.poses), len(msg.stamps)))
+            every(LOG_PERIOD, (self.label, 'team_poses', id(self)), rospy.logwarn,
+                  '%s: ignoring a team_poses in frame %r, or with %d names, %d poses and %d stamps'
+                  % (self.label, msg.header.frame_id, len(msg.names), len(msg.poses), len(msg.stamps)))
             return
         team = [(name, (p.x, p.y, p.theta, t.to_sec())) for name, p, t in zip(msg.names, msg.poses, msg.stamps)
                 if math.isfinite(p.x) and math.isfinite(p.y) and math.isfinite(p.theta)]
@@ -117,7 +115,6 @@ class RobotFilterNode:
         self.lock = threading.Lock()
         self.pose, self.pose_t = None, None
         self.blocked = False
-        self._next_warn = {}
         self.cmd_pub = loop_publisher(names['cmd_vel'], Twist)
         self.closest_pub = rospy.Publisher(private + 'closest', Float64, queue_size=1)
         self.blocked_pub = rospy.Publisher(private + 'blocked', Bool, queue_size=1, latch=True)
@@ -132,10 +129,7 @@ class RobotFilterNode:
 
     def _warn(self, key, text):
         # throttled per object and kind: in robot_nodes one robot's warning must not hide another's
-        now = time.monotonic()
-        if now >= self._next_warn.get(key, 0.0):
-            self._next_warn[key] = now + LOG_PERIOD
-            rospy.logwarn('%s: %s' % (self.label, text))
+        every(LOG_PERIOD, (self.label, key, id(self)), rospy.logwarn, '%s: %s' % (self.label, text))
 
     def on_pose(self, msg):
         pose = planar_pose(msg, self.frame_id)

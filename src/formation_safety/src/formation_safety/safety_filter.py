@@ -67,6 +67,7 @@ from formation_common import params as checks
 from formation_common.geometry import planar_pose
 from formation_common.status import configured_team
 from formation_common.tick import run_ticks
+from formation_common.throttle import every
 import formation_safety as safety
 from formation_safety.defaults import read_params as filter_params
 
@@ -111,8 +112,8 @@ class SafetyFilterNode:
     def on_pose(self, msg, i):
         pose = planar_pose(msg, self.frame_id)
         if pose is None:
-            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: ignoring a %s/robot_pose in frame %r '
-                                   'or with a non-finite pose' % (self.agents[i], msg.header.frame_id))
+            every(LOG_PERIOD, (id(self), 'pose', i), rospy.logwarn, 'safety_filter: ignoring a %s/robot_pose '
+                  'in frame %r or with a non-finite pose' % (self.agents[i], msg.header.frame_id))
             return
         now = rospy.Time.now().to_sec()
         stamp = msg.header.stamp.to_sec()
@@ -128,8 +129,8 @@ class SafetyFilterNode:
     def on_wanted(self, msg, i):
         v, w = msg.linear.x, msg.angular.z
         if not (math.isfinite(v) and math.isfinite(w)):
-            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: ignoring a non-finite %s/cmd_vel_wanted'
-                                   % self.agents[i])
+            every(LOG_PERIOD, (id(self), 'wanted', i), rospy.logwarn,
+                  'safety_filter: ignoring a non-finite %s/cmd_vel_wanted' % self.agents[i])
             return
         with self.lock:
             self.wanted[i] = (v, w)
@@ -195,11 +196,11 @@ class SafetyFilterNode:
                        if seen[i] and self.subs[2 * i].get_num_connections() > 0]
             quiet = [self.agents[i] for i in blind if self.agents[i] not in stalled]
             if stalled:
-                rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no fresh robot_pose from %s: zero velocity'
-                                       % ', '.join(stalled))
+                every(LOG_PERIOD, (id(self), 'stalled'), rospy.logwarn,
+                      'safety_filter: no fresh robot_pose from %s: zero velocity' % ', '.join(stalled))
             if quiet:
-                rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: no robot_pose (yet, or its node stopped) from '
-                                       '%s: zero velocity' % ', '.join(quiet))
+                every(LOG_PERIOD, (id(self), 'quiet'), rospy.loginfo,
+                      'safety_filter: no robot_pose (yet, or its node stopped) from %s: zero velocity' % ', '.join(quiet))
         stop = self.estop.active       # the lab's emergency stop: zero until released
         for i in np.flatnonzero(active):
             cmd = Twist()
@@ -213,16 +214,17 @@ class SafetyFilterNode:
             self.closest_pub.publish(Float64(d))
         names = [self.agents[idx[k]] for k in np.flatnonzero(res.acted & (np.abs(wanted).max(axis=1) > 0))]
         if names:
-            rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: changed the commands of %s (closest '
-                                   'approach %.2f m, %s-%s)' % (', '.join(names), d, self.agents[idx[a]],
-                                                                 self.agents[idx[b]]))
+            every(LOG_PERIOD, (id(self), 'acted'), rospy.loginfo,
+                  'safety_filter: changed the commands of %s (closest approach %.2f m, %s-%s)'
+                  % (', '.join(names), d, self.agents[idx[a]], self.agents[idx[b]]))
         if res.escaping:
-            rospy.loginfo_throttle(LOG_PERIOD, 'safety_filter: %s held still for %.1f s: backing away from '
-                                   'the nearest neighbour' % (', '.join(self.agents[idx[k]] for k in res.escaping),
-                                                              self.filt.escape_after))
+            every(LOG_PERIOD, (id(self), 'escaping'), rospy.loginfo,
+                  'safety_filter: %s held still for %.1f s: backing away from the nearest neighbour'
+                  % (', '.join(self.agents[idx[k]] for k in res.escaping), self.filt.escape_after))
         if res.stopped:
-            rospy.logwarn_throttle(LOG_PERIOD, 'safety_filter: no safe command for %s (already closer '
-                                   'than allowed): stopped' % ', '.join(self.agents[idx[k]] for k in res.stopped))
+            every(LOG_PERIOD, (id(self), 'stopped'), rospy.logwarn,
+                  'safety_filter: no safe command for %s (already closer than allowed): stopped'
+                  % ', '.join(self.agents[idx[k]] for k in res.stopped))
         # the monitor keeps one slot per agent: agents not seen yet count as not held
         full = np.zeros((len(self.agents), 3)), np.zeros((len(self.agents), 2)), np.zeros((len(self.agents), 2))
         full[0][idx], full[1][idx], full[2][idx] = poses, wanted, res.cmd

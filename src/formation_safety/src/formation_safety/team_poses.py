@@ -25,6 +25,7 @@ from formation_common import params as checks
 from formation_common.geometry import planar_pose
 from formation_common.status import configured_agents
 from formation_common.tick import run_ticks
+from formation_common.throttle import every
 from formation_msgs.msg import TeamPoses
 
 LOG_PERIOD = 5.0
@@ -44,8 +45,8 @@ class TeamPosesNode:
     def on_pose(self, msg, agent):
         pose = planar_pose(msg, self.frame_id)
         if pose is None:
-            rospy.logwarn_throttle(LOG_PERIOD, 'team_poses: ignoring a %s/robot_pose in frame %r or with a '
-                                   'non-finite pose' % (agent, msg.header.frame_id))
+            every(LOG_PERIOD, (id(self), agent), rospy.logwarn, 'team_poses: ignoring a %s/robot_pose in '
+                  'frame %r or with a non-finite pose' % (agent, msg.header.frame_id))
             return
         with self.lock:
             self.latest[agent] = (Pose2D(*pose), msg.header.stamp)

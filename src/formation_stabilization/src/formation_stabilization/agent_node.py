@@ -35,6 +35,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Bool
 from formation_common.tick import loop_publisher
+from formation_common.throttle import every
 
 from formation_stabilization import config, distributed, node_common
 from formation_msgs.msg import ActiveFormation
@@ -64,14 +65,14 @@ class AgentNode:
         p = msg.pose.position
         why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
-            rospy.logwarn_throttle(5.0, 'ignoring %s robot_pose: %s' % (who, why[1]))
+            every(5.0, (self.cfg.name, 'pose', who, why[0]), rospy.logwarn, 'ignoring %s robot_pose: %s' % (who, why[1]))
             return
         stamp = (msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()).to_sec()
         with self.lock:
             last = self.agent.pose(who, p.x, p.y, stamp, time.monotonic())
         if last is not None:
-            rospy.logwarn_throttle(5.0, '%s robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message'
-                                   % (who, last, stamp))
+            every(5.0, (self.cfg.name, 'backwards', who), rospy.logwarn,
+                  '%s robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message' % (who, last, stamp))
 
     def _on_formation(self, msg):
         with self.lock:
@@ -102,20 +103,21 @@ class AgentNode:
             if self.agent.hold.paused:
                 goal, _ = self.agent.goal(t, wall)
                 if goal is None:
-                    rospy.logwarn_throttle(5.0, '%s: paused, and no fresh robot_pose of its own: no goal'
-                                           % self.cfg.name)
+                    every(5.0, (self.cfg.name, 'paused'), rospy.logwarn,
+                          '%s: paused, and no fresh robot_pose of its own: no goal' % self.cfg.name)
                 else:
                     self._publish(now, goal)
                 return
             if self.agent.b is None:
-                rospy.loginfo_throttle(5.0, '%s: waiting for the active formation on %s'
-                                       % (self.cfg.name, rospy.resolve_name('active_formation')))
+                every(5.0, (self.cfg.name, 'formation'), rospy.loginfo, '%s: waiting for the active formation on %s'
+                      % (self.cfg.name, rospy.resolve_name('active_formation')))
                 return
             waiting = self.agent.waiting()
             silent = self.agent.silent(t, wall)
             goal, clamped = self.agent.goal(t, wall)
         if waiting:
-            rospy.loginfo_throttle(5.0, '%s: waiting for robot_pose from: %s' % (self.cfg.name, ', '.join(waiting)))
+            every(5.0, (self.cfg.name, 'waiting'), rospy.loginfo,
+                  '%s: waiting for robot_pose from: %s' % (self.cfg.name, ', '.join(waiting)))
             return
         if silent:
             what = ', '.join('%s (%.1f s)' % s for s in silent)
@@ -123,16 +125,17 @@ class AgentNode:
                 rospy.logwarn('%s: no robot_pose for more than %.1f s from: %s; goal stopped'
                               % (self.cfg.name, self.cfg.stale_timeout, what))
                 self.holding = False
-            rospy.logwarn_throttle(5.0, '%s: goal stopped: silent %s' % (self.cfg.name, what))
+            every(5.0, (self.cfg.name, 'silent'), rospy.logwarn, '%s: goal stopped: silent %s' % (self.cfg.name, what))
             return
         if not self.holding:
             rospy.loginfo('%s: publishing goals (neighbours %s)' % (self.cfg.name, ', '.join(sorted(self.cfg.neighbours))
                                                                      or 'none: an anchor'))
             self.holding = True
         if clamped:
-            rospy.logwarn_throttle(5.0, '%s: goal outside the workspace %s or within %.2f m of a wall: clamped '
-                                   '%.2f m inside (the formation does not fit there)'
-                                   % (self.cfg.name, list(self.cfg.workspace), config.WALL_MARGIN, config.WALL_MARGIN))
+            every(5.0, (self.cfg.name, 'clamped'), rospy.logwarn,
+                  '%s: goal outside the workspace %s or within %.2f m of a wall: clamped %.2f m inside (the '
+                  'formation does not fit there)' % (self.cfg.name, list(self.cfg.workspace), config.WALL_MARGIN,
+                                                     config.WALL_MARGIN))
         self._publish(now, goal)
 
     def _publish(self, now, goal):

@@ -19,6 +19,7 @@ import threading
 import time
 
 import rospy
+from formation_common.throttle import every
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
@@ -68,7 +69,8 @@ class Coordinator:
         p = msg.pose.position
         why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
-            rospy.logwarn_throttle(5.0, 'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why[1]))
+            every(5.0, (id(self), 'pose', i, why[0]), rospy.logwarn,
+                  'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why[1]))
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:
@@ -121,7 +123,7 @@ class Coordinator:
                 self._publish_status(now)
         if fresh:
             self.error_pub.publish(Float64(err))
-            rospy.loginfo_throttle(5.0, "formation '%s': shape error %.3f m" % (self.name, err))
+            every(5.0, (id(self), 'shape', self.name), rospy.loginfo, "formation '%s': shape error %.3f m" % (self.name, err))
 
 
 def read_config():

@@ -40,6 +40,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from formation_common import params as checks
 from formation_common.geometry import quaternion_yaw
+from formation_common.throttle import every
 from formation_stabilization import config, markers, node_common
 from formation_msgs.msg import FormationStatus
 
@@ -105,8 +106,8 @@ class MarkersNode:
         p = msg.pose.position
         if msg.header.frame_id.lstrip('/') != self.opts['frame_id'] \
                 or not (math.isfinite(p.x) and math.isfinite(p.y)):
-            rospy.logwarn_throttle(LOG_PERIOD, 'formation_markers: ignoring a %s/%s in frame %r or with a '
-                                   'non-finite position' % (self.agents[i], what, msg.header.frame_id))
+            every(LOG_PERIOD, (id(self), what, i), rospy.logwarn, 'formation_markers: ignoring a %s/%s '
+                  'in frame %r or with a non-finite position' % (self.agents[i], what, msg.header.frame_id))
             return False
         return True
 
@@ -131,9 +132,9 @@ class MarkersNode:
         n = len(msg.agents)
         if sorted(msg.agents) != sorted(self.agents) or len(msg.positions) != 2 * n \
                 or not math.isfinite(msg.theta) or not all(math.isfinite(v) for v in msg.positions):
-            rospy.logwarn_throttle(LOG_PERIOD, 'formation_markers: ignoring a status about agents %s with %d '
-                                   'positions and theta %r (configured: %s)'
-                                   % (list(msg.agents), len(msg.positions), msg.theta, self.agents))
+            every(LOG_PERIOD, (id(self), 'status'), rospy.logwarn,
+                  'formation_markers: ignoring a status about agents %s with %d positions and theta %r (configured: '
+                  '%s)' % (list(msg.agents), len(msg.positions), msg.theta, self.agents))
             return
         rows = np.asarray(msg.positions, dtype=float).reshape(n, 2)
         z = np.empty_like(rows)

@@ -35,6 +35,7 @@ from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 from formation_common import silence
 from formation_common.tick import loop_publisher
+from formation_common.throttle import every
 
 from formation_msgs.msg import FormationStatus
 
@@ -68,7 +69,6 @@ class FormationNode:
         self.waiting = list(cfg.agents)
         self.silent = []
         self.last_status = None           # ROS time of the last status message
-        self.pose_warnings = node_common.Throttle(5.0)
         self.subs = [rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, i, queue_size=1)
                      for i, name in enumerate(cfg.agents)]
         node_common.advertise_formation_services(
@@ -97,14 +97,15 @@ class FormationNode:
         why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
             # each kind throttled on its own: one fault must not hide another
-            self.pose_warnings.warn(why[0], 'ignoring %s/robot_pose: %s' % (name, why[1]))
+            every(5.0, (id(self), 'pose', why[0]), rospy.logwarn, 'ignoring %s/robot_pose: %s' % (name, why[1]))
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:
             last = self.stamps[i]
             if last is not None and stamp < last:
-                rospy.logwarn_throttle(5.0, '%s/robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message'
-                                       % (name, last.to_sec(), stamp.to_sec()))
+                every(5.0, (id(self), 'backwards', name), rospy.logwarn,
+                      '%s/robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message'
+                      % (name, last.to_sec(), stamp.to_sec()))
             self.positions[i] = (p.x, p.y)
             self.stamps[i] = stamp
             self.arrived[i] = time.monotonic()
@@ -181,7 +182,7 @@ class FormationNode:
         names = [s[0] for s in silent]
         changed = waiting != self.waiting or names != self.silent
         if waiting:
-            rospy.loginfo_throttle(5.0, 'waiting for robot_pose from: %s' % ', '.join(waiting))
+            every(5.0, (id(self), 'waiting'), rospy.loginfo, 'waiting for robot_pose from: %s' % ', '.join(waiting))
         elif self.waiting:
             rospy.loginfo('every robot_pose is in: goals start')
         gone = [s for s in silent if s[0] not in self.silent]
@@ -198,7 +199,7 @@ class FormationNode:
         elif names and not gone:
             live = [a for a in names if self.subs[self.cfg.agents.index(a)].get_num_connections() > 0]
             if live:
-                rospy.logwarn_throttle(5.0, 'goals stopped: silent agents %s' % ', '.join(live))
+                every(5.0, (id(self), 'silent'), rospy.logwarn, 'goals stopped: silent agents %s' % ', '.join(live))
         back = [a for a in self.silent if a not in names]
         if back:
             rospy.loginfo('robot_pose back from: %s%s' % (', '.join(back), '' if names else '; goals resume'))
@@ -218,9 +219,10 @@ class FormationNode:
         clamped = config.clamp_goals(goals, self.cfg.workspace)
         moved = [self.cfg.agents[i] for i in np.flatnonzero((clamped != goals).any(axis=1))]
         if moved:
-            rospy.logwarn_throttle(5.0, 'goals of %s lie outside the workspace %s or within %.2f m of a wall: '
-                                   'clamped %.2f m inside (the formation does not fit there)'
-                                   % (', '.join(moved), list(self.cfg.workspace), config.WALL_MARGIN, config.WALL_MARGIN))
+            every(5.0, (id(self), 'clamped'), rospy.logwarn,
+                  'goals of %s lie outside the workspace %s or within %.2f m of a wall: clamped %.2f m inside (the '
+                  'formation does not fit there)' % (', '.join(moved), list(self.cfg.workspace), config.WALL_MARGIN,
+                                                     config.WALL_MARGIN))
         return clamped
 
     def _track_reached(self, now, err):

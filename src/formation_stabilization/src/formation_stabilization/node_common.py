@@ -23,23 +23,6 @@ from formation_msgs.srv import (SetFormation, SetFormationResponse, SetRotation,
                                          SetRotationResponse)
 
 
-class Throttle:
-    """At most one warning per ``period`` s of ROS time for each key. rospy's logwarn_throttle
-    throttles per line of code: one line that logs several kinds of fault would let the first
-    kind hide the others for the period."""
-
-    def __init__(self, period):
-        self.period = period
-        self.last = {}
-
-    def warn(self, key, text):
-        now = rospy.get_time()
-        last = self.last.get(key)
-        if last is None or now - last >= self.period or now < last:   # now < last: time went back
-            self.last[key] = now
-            rospy.logwarn(text)
-
-
 def read_private_config(known, parse, who):
     """``parse(params)`` of the node's private parameters (a dict without '~'), after a warning
     for each one not in ``known``; a ConfigError is fatal: logfatal naming the parameter

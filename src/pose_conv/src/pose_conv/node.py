@@ -4,13 +4,13 @@
 ``robot_nodes`` node: it then gets fully resolved names (``/turtle2/pose``, ...) and reads its
 parameters from where this node reads its own (``/turtle2/pose_conv/...``).
 """
-import time
 
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from turtlesim.msg import Pose
 from formation_common.tick import loop_publisher
+from formation_common.throttle import every
 
 from pose_conv.conversion import turtle_pose_to_pose3d
 from pose_conv.params import check_params
@@ -36,7 +36,6 @@ class PoseConv(object):
         self.child_frame_id = child_frame_id
         self.publish_tf = publish_tf
         self.label = label
-        self._next_warn = 0.0
         self.local = list(local)
         self.pub = loop_publisher(robot_pose_topic, PoseStamped, wall_queue=10)
         if publish_tf:
@@ -50,11 +49,8 @@ class PoseConv(object):
         try:
             (x, y, z), (qx, qy, qz, qw) = turtle_pose_to_pose3d(msg.x, msg.y, msg.theta)
         except ValueError as err:
-            # rospy's logwarn_throttle throttles per line of code: one process hosting many
-            # agents would then show only one agent's warning. Throttled here per object.
-            if time.monotonic() >= self._next_warn:
-                self._next_warn = time.monotonic() + LOG_PERIOD
-                rospy.logwarn('%s: dropping pose: %s' % (self.label, err))
+            # throttled per object: one process hosting many agents (robot_nodes) shows each one's
+            every(LOG_PERIOD, (self.label, 'pose', id(self)), rospy.logwarn, '%s: dropping pose: %s' % (self.label, err))
             return
         stamp = rospy.Time.now()
         out = PoseStamped()
