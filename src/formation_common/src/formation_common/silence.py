@@ -16,3 +16,41 @@ def silent(age, wall_age, timeout):
     """Whether a pose stream is silent: its latest pose ``age`` s old in ROS time, ``wall_age``
     s of wall time since it arrived, against ``timeout`` s."""
     return age > timeout and wall_age > timeout
+
+
+class Latest:
+    """The latest pose's time of each of several streams (by key: an agent's name or index), of
+    ROS time and of wall time both, and which of them are silent by ``silent``'s rule against
+    ``timeout`` s (<= 0: never): the bookkeeping of every node that stops on a silent stream."""
+
+    def __init__(self, timeout):
+        self.timeout = float(timeout)
+        self._at = {}    # key -> (stamp s, wall time s it came)
+
+    def note(self, key, stamp, wall=None):
+        """Stream ``key``'s latest pose, stamped ``stamp`` s and come at wall time ``wall`` s
+        (default: the stamp, on wall time). Returns the previous stamp, or None."""
+        last = self._at.get(key)
+        self._at[key] = (stamp, stamp if wall is None else wall)
+        return None if last is None else last[0]
+
+    def __contains__(self, key):
+        return key in self._at
+
+    def stamp(self, key):
+        """The latest stamp of ``key`` (None: none yet)."""
+        last = self._at.get(key)
+        return None if last is None else last[0]
+
+    def silent(self, keys, now, wall=None):
+        """[(key, s since its latest stamp)] of the ``keys`` seen and silent at ROS time ``now``
+        and wall time ``wall`` (default: now), in the order of ``keys``."""
+        if self.timeout <= 0:
+            return []
+        wall = now if wall is None else wall
+        return [(k, now - self._at[k][0]) for k in keys
+                if k in self._at and silent(now - self._at[k][0], wall - self._at[k][1], self.timeout)]
+
+    def forget(self):
+        """Every stream counts afresh from its next pose (ROS time went back)."""
+        self._at.clear()

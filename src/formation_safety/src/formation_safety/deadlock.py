@@ -155,14 +155,21 @@ class Escape:
     def note_held(self, u_want, u, active, escaping, now, ids):
         """Starts the escape of every robot held still for escape_after s while it wants to move
         (held: under HELD_FRACTION of its wanted speed; then until it moves at HOLD_RELEASE)."""
-        wanted, speed = np.hypot(*u_want.T), np.hypot(*u.T)
-        held = held_still(wanted, speed) & active & ~escaping
-        still = held_still(wanted, speed, fraction=HOLD_RELEASE) & active & ~escaping
+        wanted, speed = np.hypot(*u_want.T).tolist(), np.hypot(*u.T).tolist()
         for k, key in enumerate(ids):
-            self.note(key, held[k], still[k], now)
+            self.note_speeds(key, wanted[k], speed[k], escaping[k] or not active[k], now)
+
+    def note_speeds(self, key, wanted_speed, speed, escaping, now):
+        """One robot's step of ``note_held`` from its point's wanted and filtered speeds (floats);
+        ``escaping`` True while it escapes (or is not the filter's to hold). Returns whether it is
+        held now (under HELD_FRACTION of its wanted speed)."""
+        held = not escaping and held_still(wanted_speed, speed)
+        still = not escaping and held_still(wanted_speed, speed, fraction=HOLD_RELEASE)
+        self.note(key, held, still, now)
+        return held
 
     def note(self, key, held, still, now):
-        """One robot's step for ``note_held``: ``held`` under HELD_FRACTION of its wanted speed,
+        """One robot's step for ``note_speeds``: ``held`` under HELD_FRACTION of its wanted speed,
         ``still`` under HOLD_RELEASE (both False while it escapes)."""
         if held or (still and key in self.held_since):
             since = self.held_since.setdefault(key, now)

@@ -26,8 +26,9 @@ from formation_common.params import positive_numbers, settings
 
 from formation_safety import qp
 from formation_safety.barriers import WALL_NORMALS, Barriers
-from formation_safety.deadlock import HOLD_RELEASE, Escape, bias_limit, held_still, right_push
+from formation_safety.deadlock import Escape, bias_limit, right_push
 from formation_safety.defaults import DEFAULTS, escape_time, validate
+from formation_safety.unicycle import look_ahead_point, point_velocity, unicycle
 
 SELF = '.self'   # the robot's own key in the escape's state (no ROS name starts with a dot)
 COOPERATING = 0.5   # the share of a pair's condition a robot takes when its neighbour takes the rest
@@ -110,9 +111,9 @@ class RobotFilter(Barriers):
                 near = np.column_stack((others[keep], extra[keep])).tolist()
         l = self.look_ahead
         c, s = math.cos(th), math.sin(th)
-        px, py = x + l * c, y + l * s                            # the look-ahead point
-        wx, wy = v * c - w * l * s, v * s + w * l * c            # its wanted velocity
-        points = [(ox + l * math.cos(oth), oy + l * math.sin(oth)) for ox, oy, oth, _, _ in near]
+        px, py = look_ahead_point(x, y, c, s, l)
+        wx, wy = point_velocity(c, s, v, w, l)                   # the point's wanted velocity
+        points = [look_ahead_point(ox, oy, math.cos(oth), math.sin(oth), l) for ox, oy, oth, _, _ in near]
         escaping = False
         ux, uy = wx, wy
         if near and now is not None and self.escape_after > 0:
@@ -148,12 +149,9 @@ class RobotFilter(Barriers):
                 nx, ny, stopped = 0.0, 0.0, True
             else:
                 nx, ny = best
-        cmd = np.array([0.0, 0.0] if stopped else [c * nx + s * ny, (-s * nx + c * ny) / l])   # to_unicycle
+        cmd = np.array([0.0, 0.0] if stopped else unicycle(c, s, nx, ny, l))
         if now is not None:
-            wanted_speed, speed = math.hypot(wx, wy), math.hypot(nx, ny)
-            held = held_still(wanted_speed, speed) and not escaping
-            still = held_still(wanted_speed, speed, fraction=HOLD_RELEASE) and not escaping
-            self.escape.note(SELF, held, still, now)
+            held = self.escape.note_speeds(SELF, math.hypot(wx, wy), math.hypot(nx, ny), escaping, now)
             self.held_since = (self.held_since if self.held_since is not None and self.held_since <= now
                                else now) if held else None
         acted = max(abs(cmd[0] - v), abs(cmd[1] - w)) > 1e-6

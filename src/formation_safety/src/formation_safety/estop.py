@@ -20,7 +20,7 @@ class EmergencyStop:
                              % (pose_timeout,))
         self.agents = list(agents)
         self.pose_timeout = float(pose_timeout)
-        self.last = {}               # agent -> time of its latest pose
+        self.last = silence.Latest(self.pose_timeout)   # each agent's latest pose
         self.auto_release = bool(auto_release)
         self.stopped = False
         self.reason = ''
@@ -30,11 +30,11 @@ class EmergencyStop:
     def pose(self, name, t, wall=None):
         """A localization message of ``name`` at ROS time ``t`` (and wall time ``wall``; default t)."""
         if name in self.agents:
-            self.last[name] = (t, t if wall is None else wall)
+            self.last.note(name, t, wall)
 
     def forget(self):
         """Time went back (a restarted simulator): every robot counts afresh from its next pose."""
-        self.last = {}
+        self.last.forget()
 
     def arm(self):
         """From now on a silent localization stops every robot."""
@@ -45,11 +45,7 @@ class EmergencyStop:
         time and in wall time both: a localization that only lags the simulated clock (a loaded
         machine at real_time_factor 0) still publishes, and is not silent. On wall time the two
         are one."""
-        if self.pose_timeout <= 0:
-            return []
-        wall = t if wall is None else wall
-        return [(a, t - self.last[a][0]) for a in self.agents if a in self.last
-                and silence.silent(t - self.last[a][0], wall - self.last[a][1], self.pose_timeout)]
+        return self.last.silent(self.agents, t, wall)
 
     def check(self, t, wall=None):
         """'stopped' when a seen robot's localization has been silent too long, 'released' when

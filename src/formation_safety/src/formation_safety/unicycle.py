@@ -33,3 +33,21 @@ def to_unicycle(theta, u, l):
     u = np.asarray(u, float).reshape(-1, 2)
     c, s = np.cos(theta), np.sin(theta)
     return c * u[:, 0] + s * u[:, 1], (-s * u[:, 0] + c * u[:, 1]) / l
+
+
+# One robot's twins of the three, in floats (the per-robot filter's step: numpy's cost per call on
+# arrays of one row was most of its time). ``c, s`` are cos theta and sin theta.
+
+def look_ahead_point(x, y, c, s, l):
+    """(px, py) the point a distance l ahead of the centre (x, y), heading (c, s)."""
+    return x + l * c, y + l * s
+
+
+def point_velocity(c, s, v, w, l):
+    """(ux, uy) the velocity of one unicycle's look-ahead point doing (v, w), heading (c, s)."""
+    return v * c - w * l * s, v * s + w * l * c
+
+
+def unicycle(c, s, ux, uy, l):
+    """(v, w) of one unicycle, heading (c, s), whose look-ahead point moves with (ux, uy)."""
+    return c * ux + s * uy, (-s * ux + c * uy) / l

@@ -133,9 +133,7 @@ class AgentNode:
             self.holding = True
         if clamped:
             every(5.0, (self.cfg.name, 'clamped'), rospy.logwarn,
-                  '%s: goal outside the workspace %s or within %.2f m of a wall: clamped %.2f m inside (the '
-                  'formation does not fit there)' % (self.cfg.name, list(self.cfg.workspace), config.WALL_MARGIN,
-                                                     config.WALL_MARGIN))
+                  config.clamp_warning('%s: goal' % self.cfg.name, self.cfg.workspace))
         self._publish(now, goal)
 
     def _publish(self, now, goal):

@@ -195,6 +195,13 @@ def clamp_goals(goals, ws, margin=WALL_MARGIN):
     return np.minimum(np.maximum(g, lo), hi)
 
 
+def clamp_warning(what, ws, margin=WALL_MARGIN):
+    """The warning of a node that clamped a goal: ``what`` names the goals ('goals of turtle1 lie',
+    'turtle1: goal'), ``ws`` the workspace."""
+    return ('%s outside the workspace %s or within %.2f m of a wall: clamped %.2f m inside (the formation '
+            'does not fit there)' % (what, list(ws), margin, margin))
+
+
 def fit_problem(z, ws, margin=WALL_MARGIN):
     """None when the planar formation ``z`` (n x 2) fits the arena ``ws`` at some rotation, each
     slot ``margin`` or more from every wall (the formation may be put anywhere: equation (1) is

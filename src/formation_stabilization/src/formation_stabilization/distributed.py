@@ -92,8 +92,7 @@ class Agent:
     def __init__(self, cfg):
         self.cfg = cfg
         self.positions = {}
-        self.stamps = {}
-        self.arrived = {}           # wall time each one's latest pose came
+        self.latest = silence.Latest(cfg.stale_timeout)   # each one's latest pose's times
         self.b = None               # this agent's row of b, once a formation is known
         self.r = None
         self.formation = None       # (name, theta, change)
@@ -108,17 +107,14 @@ class Agent:
         """The latest pose of ``who`` (this agent or a neighbour), come at wall time ``wall``
         (default: stamp); returns the previous stamp when this one is older (taken anyway, like
         the central node), else None."""
-        last = self.stamps.get(who)
         self.positions[who] = np.array([x, y], dtype=float)
-        self.stamps[who] = stamp
-        self.arrived[who] = stamp if wall is None else wall
+        last = self.latest.note(who, stamp, wall)
         return last if last is not None and stamp < last else None
 
     def forget(self):
         """Drops every pose (ROS time went backwards)."""
         self.positions.clear()
-        self.stamps.clear()
-        self.arrived.clear()
+        self.latest.forget()
         self.hold.forget()
 
     def set_paused(self, paused):
@@ -151,17 +147,13 @@ class Agent:
 
     def waiting(self):
         """The agents (this one or neighbours) whose pose has not come yet."""
-        return [a for a in self.sensed if a not in self.stamps]
-
-    def _stale(self, a, now, wall):
-        return silence.silent(now - self.stamps[a], (now if wall is None else wall) - self.arrived[a],
-                              self.cfg.stale_timeout)
+        return [a for a in self.sensed if a not in self.latest]
 
     def silent(self, now, wall=None):
         """[(agent, seconds since its last pose)] of the sensed agents silent at ROS time ``now``
         and wall time ``wall`` (default now): over ``stale_timeout`` in both
         (formation_common.silence)."""
-        return [(a, now - self.stamps[a]) for a in self.sensed if a in self.stamps and self._stale(a, now, wall)]
+        return self.latest.silent(self.sensed, now, wall)
 
     def goal(self, now, wall=None):
         """(goal, clamped) from the latest data, or (None, None) when a formation or a pose is
@@ -169,7 +161,7 @@ class Agent:
         needs only this robot's own fresh pose."""
         if self.hold.paused:
             name = self.cfg.name
-            if name not in self.stamps or self._stale(name, now, wall):
+            if name not in self.latest or self.latest.silent([name], now, wall):
                 return None, None
             return self.hold.goal(name, self.positions[name]), False
         if self.b is None or self.waiting() or self.silent(now, wall):

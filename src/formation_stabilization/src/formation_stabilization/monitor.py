@@ -17,10 +17,8 @@ class Monitor:
     def __init__(self, agents, tolerance, stale_timeout):
         self.agents = list(agents)
         self.tolerance = tolerance
-        self.stale_timeout = stale_timeout
         self.positions = np.zeros((len(agents), 2))
-        self.stamps = [None] * len(agents)
-        self.arrived = [None] * len(agents)   # wall time each agent's latest pose came
+        self.latest = silence.Latest(stale_timeout)   # each agent's latest pose, by index
         self.change = 0
         self.z = None
         self.r = None
@@ -44,23 +42,20 @@ class Monitor:
     def pose(self, i, x, y, stamp, wall=None):
         """Agent ``i``'s pose, stamped ``stamp`` and come at wall time ``wall`` (default: stamp)."""
         self.positions[i] = (x, y)
-        self.stamps[i] = stamp
-        self.arrived[i] = stamp if wall is None else wall
+        self.latest.note(i, stamp, wall)
 
     def forget(self):
         """Time went backwards: every pose and the progress are dropped."""
-        self.stamps = [None] * len(self.agents)
+        self.latest.forget()
         self._reset_progress()
 
     def waiting(self):
-        return [self.agents[i] for i, s in enumerate(self.stamps) if s is None]
+        return [a for i, a in enumerate(self.agents) if i not in self.latest]
 
     def silent(self, now, wall=None):
         """The agents whose poses are stale at ROS time ``now`` and wall time ``wall`` (default
         now): formation_common.silence's rule."""
-        wall = now if wall is None else wall
-        return [self.agents[i] for i, s in enumerate(self.stamps)
-                if s is not None and silence.silent(now - s, wall - self.arrived[i], self.stale_timeout)]
+        return [self.agents[i] for i, _ in self.latest.silent(range(len(self.agents)), now, wall)]
 
     def step(self, now, wall=None):
         """One look at the formation at time ``now``; returns the list of what changed:

@@ -55,8 +55,8 @@ class FormationNode:
         self.lock = threading.Lock()
         n = cfg.n
         self.positions = np.zeros((n, DIM))
-        self.stamps = [None] * n          # ROS time of each agent's latest pose
-        self.arrived = [None] * n         # wall time it came (formation_common.silence)
+        # ROS time (s) of each agent's latest pose, by index, and the wall time it came
+        self.latest = silence.Latest(cfg.stale_timeout)
         # CSR for a large sparse graph, a dense array otherwise (algorithm.use_sparse's rule):
         # every step then costs O(edges), and a 10,000-agent ring needs 0.5 MB, not 800 MB.
         self.a = algorithm.preferred(cfg.adjacency)
@@ -101,18 +101,16 @@ class FormationNode:
             return
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         with self.lock:
-            last = self.stamps[i]
-            if last is not None and stamp < last:
+            self.positions[i] = (p.x, p.y)
+            last = self.latest.note(i, stamp.to_sec(), time.monotonic())
+            if last is not None and stamp.to_sec() < last:
                 every(5.0, (id(self), 'backwards', name), rospy.logwarn,
                       '%s/robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message'
-                      % (name, last.to_sec(), stamp.to_sec()))
-            self.positions[i] = (p.x, p.y)
-            self.stamps[i] = stamp
-            self.arrived[i] = time.monotonic()
+                      % (name, last, stamp.to_sec()))
 
     def _seen(self):
         """Under the lock: index -> position of every agent whose pose is in."""
-        return {i: self.positions[i] for i, s in enumerate(self.stamps) if s is not None}
+        return {i: self.positions[i] for i in range(self.cfg.n) if i in self.latest}
 
     def _change(self, name, z, theta):
         """A formation or a rotation asked for (the services): active at once, and in ~status."""
@@ -127,11 +125,9 @@ class FormationNode:
         now = rospy.Time.now()
         with self.lock:
             changed = self._check_time(now)
-            waiting = [self.cfg.agents[i] for i, s in enumerate(self.stamps) if s is None]
-            wall = time.monotonic()
-            silent = [(self.cfg.agents[i], (now - s).to_sec()) for i, s in enumerate(self.stamps)
-                      if s is not None and silence.silent((now - s).to_sec(), wall - self.arrived[i],
-                                                          self.cfg.stale_timeout)]
+            waiting = [a for i, a in enumerate(self.cfg.agents) if i not in self.latest]
+            silent = [(self.cfg.agents[i], age) for i, age in
+                      self.latest.silent(range(self.cfg.n), now.to_sec(), time.monotonic())]
             changed |= self._track_agents(waiting, silent)
             if waiting or silent:
                 goals = None
@@ -169,7 +165,7 @@ class FormationNode:
         if back:
             rospy.logwarn('ROS time moved backwards (%.3f -> %.3f s): forgetting every pose'
                           % (self.last_tick.to_sec(), now.to_sec()))
-            self.stamps = [None] * self.cfg.n
+            self.latest.forget()
             self.hold.forget()
             self.started = None
             self.below_since = None
@@ -220,9 +216,7 @@ class FormationNode:
         moved = [self.cfg.agents[i] for i in np.flatnonzero((clamped != goals).any(axis=1))]
         if moved:
             every(5.0, (id(self), 'clamped'), rospy.logwarn,
-                  'goals of %s lie outside the workspace %s or within %.2f m of a wall: clamped %.2f m inside (the '
-                  'formation does not fit there)' % (', '.join(moved), list(self.cfg.workspace), config.WALL_MARGIN,
-                                                     config.WALL_MARGIN))
+                  config.clamp_warning('goals of %s lie' % ', '.join(moved), self.cfg.workspace))
         return clamped
 
     def _track_reached(self, now, err):

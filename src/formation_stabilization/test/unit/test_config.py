@@ -193,3 +193,9 @@ def test_requested_rotation():
     assert config.requested_rotation(-3) == (-3.0, None)
     assert config.requested_rotation(float('nan')) == (None, 'theta: must be finite, got nan')
     assert config.requested_rotation(float('inf'))[1] == 'theta: must be finite, got inf'
+
+
+def test_the_clamp_warning_names_the_goals_the_workspace_and_the_margin():
+    text = config.clamp_warning('turtle1: goal', (0.0, 0.0, 11.0, 11.0))
+    assert text.startswith('turtle1: goal outside the workspace [0.0, 0.0, 11.0, 11.0]')
+    assert 'within 0.45 m of a wall: clamped 0.45 m inside' in text
