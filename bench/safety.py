@@ -3,7 +3,8 @@
 
     /usr/bin/python3 bench/safety.py [--runs 200] [--runs-large 20] [--jobs 2] [--out bench/safety.md]
                                      [--picture bench/safety.png] [--log FILE] [--max-wall S]
-                                     [--scenarios series1,series3,swap8,circle20,cross50] [--json FILE]
+                                     [--scenarios series1,series3,swap8,circle20,cross50,circle50]
+                                     [--json FILE]
 
 Scenarios (each from seeded random starts, run without a filter, with the central one
 (formation_safety.central: one QP over every robot) and with one filter per robot
@@ -19,6 +20,10 @@ Scenarios (each from seeded random starts, run without a filter, with the centra
            the point opposite the world's centre, all crossing it (a circle of fifty does not fit
            turtlesim's world at 0.5 m: the look-ahead points' 0.8 m need a radius of 6.4 m);
            --runs-large starts
+  circle50 issue 21's fifty-turtle circle swap: fifty turtles on a circle of radius 9.2 m (slots
+           1.16 m apart), each to the opposite side (complete graph), in a world twice
+           turtlesim's (22.2 m: the model's walls, the filters' and the goals' arena); --runs-large
+           starts
 It writes a markdown table (--out), a picture of one swap8 crossing with and without the filter
 (--picture), and the cost per QP of cvxopt and scipy (SLSQP) on the same problems.
 --base turtlebot2|turtlebot3 runs every turtle on that base and localization model
@@ -72,17 +77,26 @@ def complete(n):
     return ((np.ones((n, n)) - np.eye(n)) / (n - 1)).tolist()
 
 
-SCENARIOS = ('series1', 'series3', 'swap8', 'circle20', 'cross50')
-LARGE = ('circle20', 'cross50')
+SCENARIOS = ('series1', 'series3', 'swap8', 'circle20', 'cross50', 'circle50')
+LARGE = ('circle20', 'cross50', 'circle50')
+# m, the side of a scenario's square world, when it is not turtlesim's (closed_loop.run's world)
+WORLDS = {'circle50': 2.0 * ARENA[2]}
 FILTERS = ('central', 'robot')
 TITLES = {'series1': 'series 1 (square, then line)', 'series3': 'series 3 (line, then rotated 90°)',
           'swap8': '8 turtles swap across a circle', 'circle20': '20 turtles swap across a circle',
-          'cross50': '50 turtles cross the centre'}
+          'cross50': '50 turtles cross the centre',
+          'circle50': '50 turtles swap across a circle (world 22.2 m)'}
 
 
-def make_filter(kind, n, caps=None):
+def world_of(name):
+    """m, the side of the square world of scenario ``name``."""
+    return WORLDS.get(name, ARENA[2])
+
+
+def make_filter(kind, n, caps=None, world=ARENA[2]):
     caps = caps or {}
-    return safety.SafetyFilter(ARENA, **caps) if kind == 'central' else RobotTeam(ARENA, n, **caps)
+    arena = (0.0, 0.0, world, world)
+    return safety.SafetyFilter(arena, **caps) if kind == 'central' else RobotTeam(arena, n, **caps)
 
 
 def profile_caps(base):
@@ -98,12 +112,13 @@ def scenario(name, seed):
         steps = ([(f['square'], 0.0), (f['line'], 0.0)] if name == 'series1'
                  else [(f['line'], 0.0), (f['line'], math.pi / 2)])
         return start, DEFAULT['adjacency'], steps
-    if name == 'circle20':
+    if name in ('circle20', 'circle50'):
         rng = np.random.default_rng(seed)
-        n, radius = 20, 4.5
+        n, radius = (20, 4.5) if name == 'circle20' else (50, 9.2)
+        centre = world_of(name) / 2.0
         ang = 2 * math.pi * np.arange(n) / n + rng.uniform(-math.pi, math.pi)
         ring = np.column_stack((np.cos(ang), np.sin(ang))) * radius
-        start = np.column_stack((CENTER + ring + rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-math.pi, math.pi, n)))
+        start = np.column_stack((centre + ring + rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-math.pi, math.pi, n)))
         return start, complete(n), [((-ring).tolist(), 0.0)]
     if name == 'cross50':
         start = np.array(spawn_poses(50, seed))
@@ -124,13 +139,14 @@ def one(job):
     start, a, steps = scenario(name, seed)
     keys = ('reached', 'time', 'closest', 'wall', 'blocked', 'stopped', 'qps')
     caps = profile_caps(base)
-    model = dict(base=base, seed=seed, control=caps)
+    world = world_of(name)
+    model = dict(base=base, seed=seed, control=caps, world=world)
     out = {'off': {k: v for k, v in closed_loop.run(start, a, steps, **model).items() if k in keys}}
     if base != 'ideal':
-        out['ideal'] = {k: v for k, v in closed_loop.run(start, a, steps).items() if k in keys}
+        out['ideal'] = {k: v for k, v in closed_loop.run(start, a, steps, world=world).items() if k in keys}
     for kind in filters:
         t = time.perf_counter()
-        r = closed_loop.run(start, a, steps, safety=make_filter(kind, len(start), caps), **model)
+        r = closed_loop.run(start, a, steps, safety=make_filter(kind, len(start), caps, world), **model)
         out[kind] = dict({k: r[k] for k in keys}, cpu=time.perf_counter() - t)
     return name, seed, out
 
@@ -300,7 +316,7 @@ def main():
     ap.add_argument('--picture', default=os.path.join(HERE, 'safety.png'))
     ap.add_argument('--log', help='append finished runs here (JSON lines) and skip those already in it')
     ap.add_argument('--max-wall', type=float, default=math.inf, help='s after which no run is started')
-    ap.add_argument('--runs-large', type=int, default=20, help='starts of circle20 and cross50')
+    ap.add_argument('--runs-large', type=int, default=20, help='starts of circle20, cross50 and circle50')
     ap.add_argument('--scenarios', default=','.join(SCENARIOS))
     ap.add_argument('--filters', default=','.join(FILTERS))
     ap.add_argument('--qp-only', action='store_true', help="print the per-robot QP's cost, exact against cvxopt, and exit")

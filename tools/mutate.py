@@ -294,7 +294,7 @@ MUTANTS = [
            'return theta - 2 * PI * np.floor(theta / (2 * PI))',
            [T_KIN], 'angles wrapped into [0, 2 PI) instead of turtlesim\'s [-PI, PI)'),
     mutant('kin_no_y_clamp', KIN,
-           '            np.clip(self.yq, 0.0, WORLD, out=self.yq)\n',
+           '            np.clip(self.yq, 0.0, world, out=self.yq)\n',
            '',
            [T_KIN], 'a turtle leaves the world through the top or bottom wall'),
     mutant('kin_timeout_never', KIN,

@@ -31,7 +31,7 @@ CONTROL_DT = 0.05    # s, first_turn_then_move's default 20 Hz
 
 
 def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, step_timeout=120.0,
-        blocked_after=5.0, record=False, base=None, seed=0, control=None):
+        blocked_after=5.0, record=False, base=None, seed=0, control=None, world=WORLD):
     """Simulate one run from start poses (n, 3); ``safety`` a SafetyFilter or None.
 
     ``base`` None or 'ideal': turtlesim's kinematics exactly; a profile name of
@@ -48,11 +48,16 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
     ((t, robot) each time the filter held a robot that wanted to move for ``blocked_after`` s),
     ``stopped`` (filter steps with an infeasible QP), ``qps`` and, with ``record``, ``trajectory``
     (poses at every 16 ms step, (T, n, 3)).
+
+    ``world`` m, the side of the square world and arena (default turtlesim's): a team that does
+    not fit turtlesim's world (fifty turtles on a circle) runs in a larger one; the filter's own
+    world is the caller's to give it.
     """
     start = np.asarray(start, float)
     n = len(start)
     a = np.asarray(adjacency, float)
-    swarm = Swarm()
+    swarm = Swarm(world)
+    arena = (0.0, 0.0, world, world)
     for x, y, th in start:
         swarm.add(x, y, th, 0.0)
     ctrls = [FirstTurnThenMove(**(control or {})) for _ in range(n)]
@@ -99,7 +104,7 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
         p, ages = seen()
         if t >= next_formation - 1e-9:
             next_formation += FORMATION_DT
-            goals = config.clamp_goals(algorithm.update(p[:, :2], a, b, h, r), ARENA)
+            goals = config.clamp_goals(algorithm.update(p[:, :2], a, b, h, r), arena)
             err = algorithm.shape_error(p[:, :2], z, r)
             if err < tolerance:
                 below = t if below is None else below
@@ -144,7 +149,7 @@ def run(start, adjacency, steps, safety=None, h=0.25, tolerance=0.1, hold=1.0, s
         d, i, j = SafetyFilter.closest_approach(p)
         if d < closest:
             closest, closest_pair = d, (i, j)
-        wall = min(wall, float(np.min(np.concatenate((p[:, :2], WORLD - p[:, :2])))))
+        wall = min(wall, float(np.min(np.concatenate((p[:, :2], world - p[:, :2])))))
         if record:
             trajectory.append(p)
     out = dict(reached=len(took) == len(steps), took=took, time=float(sum(took)), closest=closest,

@@ -75,3 +75,18 @@ def test_series3_on_robot_bases_is_reached(base, seed):
                         safety=RobotTeam(ARENA, 4, **caps), base=base, seed=seed, control=caps)
     assert r['reached'], r
     assert r['closest'] >= DEFAULTS['safety_distance'], r
+
+
+def test_a_formation_wider_than_turtlesims_world_is_reached_in_a_larger_one():
+    # bench/safety.py's circle50 runs in a world twice turtlesim's: the walls, the goals' clamp and
+    # the wall distance are that world's. A pair 17 m apart is beyond turtlesim's 11.09 m world.
+    start = [[3.0, 11.0, 0.0], [19.0, 11.0, np.pi]]
+    apart = [[0.0, 0.0], [17.0, 0.0]]
+    a = [[0.0, 1.0], [1.0, 0.0]]
+    world = 2 * ARENA[2]
+    r = closed_loop.run(start, a, [(apart, 0.0)], world=world, step_timeout=30.0,
+                        safety=RobotTeam((0.0, 0.0, world, world), 2))
+    assert r['reached'], r
+    assert 2.0 < r['wall'] < 3.0, r            # 2.5 m from a wall, in that world
+    small = closed_loop.run(start, a, [(apart, 0.0)], step_timeout=10.0)
+    assert not small['reached'] and small['wall'] == 0.0     # turtlesim's: clamped at its wall

@@ -45,9 +45,13 @@ def valid(*values):
 
 
 class Swarm:
-    """State of every turtle as parallel arrays; index i is the i-th turtle still alive."""
+    """State of every turtle as parallel arrays; index i is the i-th turtle still alive.
 
-    def __init__(self):
+    ``world`` m, the side of the square world (turtlesim's WORLD; the ROS-free model of the loop
+    takes a larger one for teams that do not fit turtlesim's)."""
+
+    def __init__(self, world=WORLD):
+        self.world = float(world)
         self.x = np.zeros(0)
         self.yq = np.zeros(0)
         self.theta = np.zeros(0)
@@ -63,7 +67,7 @@ class Swarm:
 
     def add(self, x, y, theta, now):
         """Append a turtle at world (x, y, theta), not clamped until its first step; returns its index."""
-        row = (x, WORLD - y, theta, 0.0, 0.0, 0.0, now)
+        row = (x, self.world - y, theta, 0.0, 0.0, 0.0, now)
         for name, v in zip(self._fields, row):
             setattr(self, name, np.append(getattr(self, name), float(v)))
         return len(self.x) - 1
@@ -80,7 +84,7 @@ class Swarm:
     def teleport_absolute(self, i, x, y, theta):
         """Move turtle i to world (x, y, theta); y above the world is pulled down silently, as turtlesim."""
         self.x[i] = x
-        self.yq[i] = max(0.0, WORLD - y)
+        self.yq[i] = max(0.0, self.world - y)
         self.theta[i] = theta
 
     def teleport_relative(self, i, linear, angular):
@@ -101,23 +105,24 @@ class Swarm:
         c, s = np.cos(theta), np.sin(theta)
         self.x += (c * self.vx - s * self.vy) * dt
         self.yq -= (s * self.vx + c * self.vy) * dt
-        out = (self.x < 0) | (self.x > WORLD) | (self.yq < 0) | (self.yq > WORLD)
+        world = self.world
+        out = (self.x < 0) | (self.x > world) | (self.yq < 0) | (self.yq > world)
         hits = []
         if out.any():
             idx = np.nonzero(out)[0]
             hits = [(int(i), float(self.x[i]), float(self.yq[i])) for i in idx]
-            np.clip(self.x, 0.0, WORLD, out=self.x)
-            np.clip(self.yq, 0.0, WORLD, out=self.yq)
+            np.clip(self.x, 0.0, world, out=self.x)
+            np.clip(self.yq, 0.0, world, out=self.yq)
         return hits
 
     def pose(self, i):
         """World pose (x, y, theta, linear_velocity, angular_velocity) of turtle i, as turtlesim publishes it."""
         vx, vy = self.vx[i], self.vy[i]
-        return (float(self.x[i]), float(WORLD - self.yq[i]), float(self.theta[i]),
+        return (float(self.x[i]), float(self.world - self.yq[i]), float(self.theta[i]),
                 math.sqrt(vx * vx + vy * vy), float(self.w[i]))
 
     def poses(self):
         """All poses as a list of (x, y, theta, linear_velocity, angular_velocity) tuples."""
         lin = np.sqrt(self.vx * self.vx + self.vy * self.vy)
-        return list(zip(self.x.tolist(), (WORLD - self.yq).tolist(), self.theta.tolist(),
+        return list(zip(self.x.tolist(), (self.world - self.yq).tolist(), self.theta.tolist(),
                         lin.tolist(), self.w.tolist()))

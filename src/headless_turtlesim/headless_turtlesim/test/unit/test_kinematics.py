@@ -94,6 +94,19 @@ def test_right_wall_clamp_reports_qt_coords():
     assert s.pose(0)[0] == WORLD
 
 
+def test_a_larger_world_moves_the_walls_and_keeps_world_coordinates():
+    """Swarm(world): the ROS-free model's larger worlds (bench/safety.py's circle50)."""
+    s = Swarm(world=2 * WORLD)
+    s.add(11.08, 3.0, 0.0, 0.0)
+    s.command(0, 1.0, 0.0, 0.0, now=0.0)
+    assert s.step(now=0.016) == []                          # turtlesim's wall is no wall here
+    assert s.pose(0)[:2] == pytest.approx((11.096, 3.0))    # y counts up from the bottom as before
+    s.teleport_absolute(0, 22.17, 30.0, 0.0)                # above the world: pulled down to its top
+    assert s.poses()[0][:2] == pytest.approx((22.17, 2 * WORLD))
+    (i, x, yq), = s.step(now=0.032)
+    assert i == 0 and x == pytest.approx(22.186) and s.pose(0)[0] == 2 * WORLD
+
+
 def test_bottom_wall_prints_y_in_qt_coords():
     s = one(x=3.0, y=0.005, theta=-PI / 2)
     s.command(0, 1.0, 0.0, 0.0, now=0.0)
