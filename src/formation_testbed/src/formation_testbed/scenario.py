@@ -62,6 +62,7 @@ class Scenario:
         self.cond = threading.Condition()
         self.status = None
         self.poses = {}                  # agent -> (x, y, yaw)
+        self.pose_wall = {}              # agent -> wall time (monotonic) of its latest robot_pose
         self.step = 0
         self.results = []
         self.events = rospy.Publisher('~events', ScenarioEvent, queue_size=10, latch=True)
@@ -84,7 +85,23 @@ class Scenario:
         with self.cond:
             self.poses[name] = (msg.pose.position.x, msg.pose.position.y,
                                 quaternion_yaw(q.x, q.y, q.z, q.w) or 0.0)
+            self.pose_wall[name] = time.monotonic()
             self.cond.notify_all()
+
+    def where(self, st):
+        """What a failed step reports beside the shape error (the lock held): the agents the
+        formation node holds silent or waits for, and each robot's latest pose with how long ago
+        (wall s) it came, so that a timed-out step on a CI machine says which robot was stuck."""
+        now, out = time.monotonic(), []
+        if st.silent:
+            out.append('silent: ' + ', '.join(st.silent))
+        if st.waiting:
+            out.append('waiting for: ' + ', '.join(st.waiting))
+        for name in getattr(self, 'agents', ()):     # set once the first status is in
+            p = self.poses.get(name)
+            out.append('%s %s' % (name, 'no robot_pose' if p is None else '(%.2f, %.2f, %.2f) %.1f s ago'
+                                  % (p[0], p[1], p[2], now - self.pose_wall[name])))
+        return '; '.join(out)
 
     # --- events and waiting -----------------------------------------------------------------
     def emit(self, kind, what, ok=True, duration=0.0, agent='', service='', request=None, detail=''):
@@ -110,8 +127,8 @@ class Scenario:
                     return st
                 started = st.started.to_sec() if st is not None else 0.0
                 if started > 0 and rospy.get_time() - max(t0, started) > timeout:
-                    raise StepFailed('%s not within %.0f s (shape error %s)'
-                                     % (what, timeout, round(st.shape_error, 4)))
+                    raise StepFailed('%s not within %.0f s (shape error %s; %s)'
+                                     % (what, timeout, round(st.shape_error, 4), self.where(st)))
                 if started <= 0 and time.monotonic() - w0 > max(timeout, self.start_timeout):
                     raise StepFailed('%s: the formation did not start within %.0f wall s (%s)'
                                      % (what, max(timeout, self.start_timeout),
