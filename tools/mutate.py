@@ -121,8 +121,8 @@ MUTANTS = [
            ['rostest:formation_stabilization faults.test'],
            'the central formation node keeps publishing goals from a silent agent\'s last pose'),
     mutant('node_silent_on_ros_time_only', NODE,
-           'last = self.latest.note(i, stamp.to_sec(), time.monotonic())',
-           "last = self.latest.note(i, stamp.to_sec(), float('-inf'))",
+           'last = self.latest.note(i, stamp, time.monotonic())',
+           "last = self.latest.note(i, stamp, float('-inf'))",
            ['rostest:formation_stabilization fast_clock.test'],
            'the central formation node counts a pose stale in ROS time as silence: poses lagging a '
            'free-running simulated clock stop the goals (the turtle1 stall at 50 and 100 turtles)'),
@@ -346,6 +346,12 @@ MUTANTS = [
            ['rostest:formation_bringup robot_names.test one_process:=true safety:=true robot_processes:=2'],
            'robot_processes:=2 starts both robot_nodes processes under one name: the second replaces '
            'the first, and half of the robots have no controller'),
+    mutant('team_feed_repeats_old_poses', 'src/formation_bringup/src/formation_bringup/robot_nodes.py',
+           'if last is not None and stamp <= last and last - stamp < 1.0:',
+           'if False:',
+           ['src/formation_bringup/test/unit/test_team_pose_feed.py'],
+           'robot_nodes fed from /team_poses republishes a robot\'s old pose, stamped now, when its '
+           'localization gave nothing new: a stale robot pose looks fresh to the controller and filter'),
     mutant('proc_supervise_no_subreaper', 'src/formation_common/src/formation_common/processes.py',
            '    become_subreaper()\n    # The handlers first',
            '    # The handlers first',

@@ -42,6 +42,7 @@ if(CATKIN_ENABLE_TESTING)
   # ... with the same names, parameters and services as the separate nodes, remaps included
   add_rostest(test/robot_names.test ARGS one_process:=false)
   add_rostest(test/robot_names.test ARGS one_process:=true)
+  add_rostest(test/robot_names.test ARGS one_process:=true pose_source:=pose)   # each pose_conv on its /<agent>/pose
   add_rostest(test/robot_names.test ARGS one_process:=true lossy:=true safety:=true)
   add_rostest(test/robot_names.test ARGS one_process:=true safety:=true robot_processes:=2)
   add_rostest(test/large_team.test)   # 50 turtles at real_time_factor 0, paced

@@ -33,6 +33,8 @@
   <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
   <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
+  <arg name="pose_source" default="auto" doc="one_process:=true: what feeds the hosted pose_convs: pose (each turtle's own pose topic, as a separate pose_conv), team_poses (the headless simulator's one /team_poses a control period, which robot_nodes reads for its safety filters anyway: no message per turtle), auto (team_poses with sim:=headless and no localization, else pose)"/>
+  <arg name="pose_source_mode" value="$(eval arg('pose_source') if arg('pose_source') != 'auto' else ('team_poses' if arg('one_process') and arg('sim') == 'headless' and arg('localization') == '' else 'pose'))"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -59,8 +61,9 @@
          spawned): nothing paces the simulator for it, and running free there (80x and more at
          100 turtles) took the start-up's CPU: four turtles start in 5.3-5.4 s against 6.4-7.0 s (doc/pacing.md) -->
     <param name="undriven_real_time_factor" value="1.0"/>
-    <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours -->
-    <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') else 0.0)"/>
+    <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours
+         (and, pose_source team_poses, for every robot's pose_conv in robot_nodes) -->
+    <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') or arg('pose_source_mode') == 'team_poses' else 0.0)"/>
     <!-- the robots' bases and localization (headless_turtlesim.bases); the pose noise seeded as the spawn -->
     <param name="base" value="$(arg base)"/>
     <param if="$(eval arg('base') != 'ideal')" name="noise_seed" value="$(arg seed)"/>
@@ -122,7 +125,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) robot_processes:=$(arg robot_processes) base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) robot_processes:=$(arg robot_processes) pose_source:=$(arg pose_source_mode) base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
 
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"

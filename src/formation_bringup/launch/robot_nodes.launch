@@ -14,6 +14,7 @@
   <arg name="localization" default=""/>   <!-- as agent.launch's: set, no pose_conv is hosted (agent.launch relays the localization to robot_pose) -->
   <arg name="base_cmd_vel" default="cmd_vel"/>   <!-- as agent.launch's: the bases' velocity topic -->
   <arg name="tick" default=""/>   <!-- shared | per_agent (formation_bringup.robot_nodes); empty: leave ~tick as it is (shared) -->
+  <arg name="pose_source" default="pose"/>   <!-- pose | team_poses: what feeds the hosted pose_convs (formation_bringup.robot_nodes ~pose_source) -->
   <arg name="name" default="robot_nodes"/>   <!-- the node's name: robot_nodes, or robot_nodes_2, ... with robot_processes:=N -->
   <node pkg="formation_bringup" type="robot_nodes" name="$(arg name)" respawn="$(arg respawn)">
     <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
@@ -23,6 +24,7 @@
     <param name="pose_conv" value="$(eval localization == '')"/>
     <param name="base_cmd_vel" value="$(arg base_cmd_vel)"/>
     <param name="safety" value="$(arg safety_mode)"/>
+    <param name="pose_source" value="$(arg pose_source)"/>
     <param if="$(eval tick != '')" name="tick" value="$(arg tick)"/>
   </node>
 </launch>

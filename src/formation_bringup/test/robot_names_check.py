@@ -27,14 +27,15 @@ HOSTS = {1: dict.fromkeys(AGENTS, '/robot_nodes'),
          2: {'turtle0': '/robot_nodes', 'turtle1': '/robot_nodes', 'turtle2': '/robot_nodes_2', 'turtle3': '/robot_nodes_2'}}
 
 
-def expected(lossy, safety, handed_over=False, one_process=False):
+def expected(lossy, safety, handed_over=False, one_process=False, from_team=False):
     """What the separate nodes of an agent publish (pub), subscribe (sub) and offer (srv), relative
     to the agent's namespace, with agent.launch's remaps for lossy:=true and safety:=true (the
     robot's own safety filter: the controller publishes cmd_vel_wanted, the filter cmd_vel).
     ``handed_over``: robot_nodes passes pose_conv's robot pose to the controller and the filter
     in-process (~intra_process, when nothing sits between them), so nothing subscribes
     robot_pose there; the controller's command reaches the filter in-process in one process
-    always, so nothing subscribes cmd_vel_wanted there."""
+    always, so nothing subscribes cmd_vel_wanted there. ``from_team``: robot_nodes feeds its
+    pose_convs from /team_poses (~pose_source team_poses), so nothing subscribes pose."""
     out = {('sub', 'pose'), ('pub', 'robot_pose_sent' if lossy else 'robot_pose'), ('sub', 'robot_pose'),
            ('sub', 'goal'), ('pub', 'cmd_vel_wanted' if safety else 'cmd_vel'),
            ('srv', 'first_turn_then_move/set_enabled')}
@@ -44,6 +45,8 @@ def expected(lossy, safety, handed_over=False, one_process=False):
             out.add(('sub', 'cmd_vel_wanted'))
     if handed_over:
         out.discard(('sub', 'robot_pose'))
+    if from_team:
+        out.discard(('sub', 'pose'))
     return out
 
 
@@ -63,7 +66,9 @@ class RobotNames(unittest.TestCase):
         cls.processes = rospy.get_param('~robot_processes', 1)
         lossy = rospy.get_param('~lossy')
         cls.safety = rospy.get_param('~safety')   # true: each robot's own filter (safety:=robot)
-        cls.expected = expected(lossy, cls.safety, cls.one_process and not lossy, cls.one_process)
+        # pose_source:=auto is team_poses with one process and the headless simulator
+        cls.from_team = cls.one_process and rospy.get_param('~pose_source', 'auto') in ('auto', 'team_poses')
+        cls.expected = expected(lossy, cls.safety, cls.one_process and not lossy, cls.one_process, cls.from_team)
         cls.cmd_vel = 'cmd_vel_wanted' if rospy.get_param('~safety') else 'cmd_vel'   # the controllers' output
         cls.deadline = time.monotonic() + rospy.get_param('~wall_limit', 240.0)
         cls.master = rosgraph.Master(rospy.get_name())
@@ -115,6 +120,12 @@ class RobotNames(unittest.TestCase):
         self.assertEqual(separate, set() if self.one_process else expected_holders)
         self.assertEqual('/robot_nodes' in all_nodes, self.one_process)
         self.assertEqual('/robot_nodes_2' in all_nodes, self.one_process and self.processes == 2)
+        # robot_nodes fed from /team_poses subscribes it, whether or not its filters do
+        team_subs = {n for name, nodes in self.master.getSystemState()[1] if name == '/team_poses' for n in nodes}
+        if self.from_team:
+            self.assertLessEqual(set(HOSTS[self.processes].values()), team_subs, 'robot_nodes reads /team_poses')
+        elif self.one_process and not self.safety:
+            self.assertFalse(team_subs & set(HOSTS[self.processes].values()), 'pose_source:=pose: no /team_poses')
         tf_pubs = [nodes for name, nodes in self.master.getSystemState()[0] if name == '/tf']
         tf_expected = set(HOSTS[self.processes].values()) if self.one_process else {'/%s/pose_conv' % a for a in AGENTS}
         self.assertTrue(tf_pubs and tf_expected <= set(tf_pubs[0]), 'every pose_conv publishes /tf')

@@ -30,6 +30,7 @@
   <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
   <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
+  <arg name="pose_source" default="auto" doc="one_process:=true: what feeds the hosted pose_convs: pose (each turtle's own pose topic, as a separate pose_conv), team_poses (the headless simulator's one /team_poses a control period, which robot_nodes reads for its safety filters anyway: no message per turtle), auto (team_poses with sim:=headless and no localization, else pose)"/>
   <include file="$(find formation_bringup)/launch/formation.launch" pass_all_args="true">
     <arg name="formation" value="square"/>
   </include>

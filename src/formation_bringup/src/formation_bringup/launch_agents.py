@@ -14,7 +14,8 @@ config's own workspace when it has one);
 one_process:=true also includes robot_nodes.launch once: one process for every agent's
 pose_conv and first_turn_then_move; with robot_processes:=N too (default 1), N times, the
 agents split in order into N groups as equal as can be (nodes robot_nodes, robot_nodes_2, ...):
-a large team's robot side on several cores (robot_processes is not passed to agent.launch). --sim, safety:= and base:= are checked here, so that a
+a large team's robot side on several cores (robot_processes is not passed to agent.launch,
+nor pose_source, robot_nodes' ~pose_source: pose or team_poses, which needs --sim headless). --sim, safety:= and base:= are checked here, so that a
 launch file given an unknown simulator, safety mode or base stops at once with a message saying so.
 """
 import json
@@ -52,7 +53,10 @@ def _true(value):
 
 
 # the args of robot_nodes.launch that launch_agents passes on (the rest are agent.launch's only)
-ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel')
+ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel', 'pose_source')
+# robot_nodes.launch's args only, not agent.launch's
+ROBOT_NODES_ONLY = ('robot_processes', 'pose_source')
+POSE_SOURCES = ('pose', 'team_poses')   # pose_source:= (formation_bringup.robot_nodes)
 # {agent} in an arg's value is replaced by the agent's name (localization:=/vrpn_client_node/{agent}/pose)
 AGENT_FIELD = '{agent}'
 
@@ -90,7 +94,8 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
     (AGENT_FIELD: one localization topic per robot from one pattern)."""
     args = list(args)
     processes = dict(args).get('robot_processes', '1')
-    args = [(k, v) for k, v in args if k != 'robot_processes']   # robot_nodes.launch's, not agent.launch's
+    nodes_args = [(k, v) for k, v in args if k in ROBOT_NODES_ARGS]
+    args = [(k, v) for k, v in args if k not in ROBOT_NODES_ONLY]
     lines = ['<launch>']
     for name in agents:
         lines.append('  <include file=%s>' % quoteattr(agent_launch))
@@ -109,9 +114,8 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
             lines.append('    <arg name="agents" value=%s/>' % quoteattr(json.dumps(group)))
             if g:
                 lines.append('    <arg name="name" value="robot_nodes_%d"/>' % (g + 1))
-            for k, v in args:
-                if k in ROBOT_NODES_ARGS:
-                    lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
+            for k, v in nodes_args:
+                lines.append('    <arg name=%s value=%s/>' % (quoteattr(k), quoteattr(str(v))))
             lines.append('  </include>')
     lines.append('</launch>')
     return '\n'.join(lines) + '\n'
@@ -126,7 +130,9 @@ def base_profiles():
 
 def main(argv=None):
     argv = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith('__')]  # drop __name:= etc.
+    sim = 'headless'
     if len(argv) >= 2 and argv[0] == '--sim':
+        sim = argv[1]
         if argv[1] not in SIMULATORS:
             sys.stderr.write('launch_agents: unknown sim:=%s (known: %s)\n' % (argv[1], ', '.join(SIMULATORS)))
             sys.exit(2)
@@ -154,6 +160,14 @@ def main(argv=None):
     safety = dict(args).get('safety', 'false')
     if safety.lower() not in SAFETY:
         sys.stderr.write('launch_agents: unknown safety:=%s (known: robot, central, false; true is robot)\n' % safety)
+        sys.exit(2)
+    pose_source = dict(args).get('pose_source', 'pose')
+    if pose_source not in POSE_SOURCES:
+        sys.stderr.write('launch_agents: unknown pose_source:=%s (known: %s, auto)\n' % (pose_source, ', '.join(POSE_SOURCES)))
+        sys.exit(2)
+    if pose_source == 'team_poses' and sim != 'headless':
+        sys.stderr.write('launch_agents: pose_source:=team_poses needs sim:=headless (the simulator\'s /team_poses); '
+                         'with sim:=%s it is made from the robot poses it would feed\n' % sim)
         sys.exit(2)
     problem = robot_processes(dict(args).get('robot_processes', '1'), agents)[1]
     if problem:

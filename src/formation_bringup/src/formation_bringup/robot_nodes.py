@@ -53,30 +53,76 @@ Private parameters:
                                  robot_pose is pose_conv's (not with lossy:=true, where the
                                  lossy_relay sits between them). false: the controller subscribes
                                  robot_pose like the separate node.
+    ~pose_source                 'pose' (default: each hosted pose_conv subscribes its turtle's
+                                 /<agent>/pose, as the separate node does) or 'team_poses':
+                                 every hosted pose_conv is fed from the one /team_poses
+                                 (formation_msgs/TeamPoses) the process reads anyway for its
+                                 safety filters, so no /<agent>/pose subscription and no
+                                 delivery per agent (the simulator then publishes no /pose
+                                 nobody reads). A robot's pose is converted only when its stamp
+                                 in team_poses is newer than the last one converted (a stream
+                                 that gave no new pose gives no new robot_pose); robot_pose is
+                                 stamped on arrival, as pose_conv stamps a Pose. Needs a
+                                 team_poses publisher (the simulator's ~team_poses_rate).
 """
 import sys
 import threading
 
 import rospy
 import tf2_ros
+from formation_msgs.msg import TeamPoses
 
 from formation_common.tick import run_ticks
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode
 from first_turn_then_move.params import check_params as controller_params
 from formation_common import params as checks
+from formation_common.throttle import every
 from formation_bringup import robot_scope
 from formation_safety import robot_filter_node
 from pose_conv.node import PoseConv
 from pose_conv.params import check_params as pose_conv_params
 
+LOG_PERIOD = 5.0
 PC, FTM, SF = 'pose_conv', 'first_turn_then_move', 'safety_filter'
+POSE_SOURCES = ('pose', 'team_poses')
 
 
 def fatal(problems):
     for p in problems:
         rospy.logfatal('robot_nodes: ' + p)
     sys.exit(1)
+
+
+class TeamPoseFeed:
+    """Feeds the hosted pose_convs (``convs``: {name: PoseConv}) from /team_poses: one
+    subscription for all of them instead of one /<agent>/pose each (``~pose_source``
+    team_poses). Each robot's pose is converted once per new stamp. ``topic`` None: no
+    subscription (the caller calls ``on_team``)."""
+
+    def __init__(self, convs, topic='/team_poses'):
+        self.convs = convs
+        self.last = {}        # name -> stamp (s) of its latest pose converted
+        # queue 1, as the filters' TeamCache on the same topic (rospy shares one queue): each
+        # message has every robot's latest pose, so a newer one waiting makes an older one moot
+        self.sub = rospy.Subscriber(topic, TeamPoses, self.on_team, queue_size=1) if topic else None
+
+    def on_team(self, msg):
+        if not len(msg.names) == len(msg.poses) == len(msg.stamps):
+            every(LOG_PERIOD, ('robot_nodes', 'team_poses', id(self)), rospy.logwarn,
+                  'robot_nodes: ignoring a team_poses with %d names, %d poses and %d stamps'
+                  % (len(msg.names), len(msg.poses), len(msg.stamps)))
+            return
+        for name, p, t in zip(msg.names, msg.poses, msg.stamps):
+            conv = self.convs.get(name)
+            if conv is None:
+                continue
+            stamp = t.to_sec()
+            last = self.last.get(name)
+            if last is not None and stamp <= last and last - stamp < 1.0:
+                continue      # no new pose of this robot (a time going back more than 1 s: a restart)
+            self.last[name] = stamp
+            conv.convert(p.x, p.y, p.theta)
 
 
 def _getter(prefix):
@@ -102,6 +148,9 @@ def read_config():
     host_pc = rospy.get_param('~pose_conv', True)
     if checks.boolean(host_pc):
         problems.append('bad parameter ~pose_conv: ' + checks.boolean(host_pc))
+    pose_source = rospy.get_param('~pose_source', 'pose')
+    if pose_source not in POSE_SOURCES:
+        problems.append('bad parameter ~pose_source: must be one of %s, got %r' % (', '.join(POSE_SOURCES), pose_source))
     base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
     if not isinstance(base_cmd_vel, str) or not base_cmd_vel or base_cmd_vel.startswith('~') \
             or any(c.isspace() for c in base_cmd_vel):
@@ -128,7 +177,7 @@ def read_config():
         fatal(problems)
     for text in warnings:
         rospy.logwarn('robot_nodes: ' + text)
-    return agents, remaps, tick, intra, per_agent, host_pc, base_cmd_vel
+    return agents, remaps, tick, intra, per_agent, host_pc and pose_source, base_cmd_vel
 
 
 def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd_vel'):
@@ -152,7 +201,7 @@ def main():
     rospy.init_node('robot_nodes')
     agents, remaps, tick, intra, per_agent, host_pc, base_cmd_vel = read_config()
     broadcaster = None
-    controllers, rates, direct, filters, teams = {}, {}, 0, 0, {}
+    controllers, rates, direct, filters, teams, convs = {}, {}, 0, 0, {}, {}
     for agent in agents:
         (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace), filt = per_agent[agent]
         if host_pc and publish_tf and broadcaster is None:
@@ -168,17 +217,21 @@ def main():
                                      label='%s/%s' % (agent, FTM), local_pose=local,
                                      on_command=guard.on_wanted if guard else None)
         if host_pc:
-            PoseConv(frame_id, child, publish_tf, pose_topic=pc_topics['pose'],
-                     robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
-                     label='%s/%s' % (agent, PC),
-                     local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
+            convs[agent] = PoseConv(frame_id, child, publish_tf,
+                                    pose_topic=pc_topics['pose'] if host_pc == 'pose' else None,
+                                    robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
+                                    label='%s/%s' % (agent, PC),
+                                    local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
         filters += guard is not None
         direct += local
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
+    if host_pc == 'team_poses':
+        TeamPoseFeed(convs)   # its subscription keeps it
     groups = robot_scope.tick_groups(rates, tick)
-    hosted = ('a pose_conv and a first_turn_then_move each' if host_pc else
+    hosted = ('a pose_conv (fed from /team_poses) and a first_turn_then_move each' if host_pc == 'team_poses' else
+              'a pose_conv and a first_turn_then_move each' if host_pc else
               'a first_turn_then_move each (robot_pose from the localization)')
     if base_cmd_vel != 'cmd_vel':
         hosted += ', the bases on %s' % base_cmd_vel

@@ -91,6 +91,13 @@ def test_robot_processes_split_the_agents_in_order_over_named_robot_nodes():
     assert len(one) == 8 and json.loads(one[7][1]['agents']) == agents and 'name' not in one[7][1]
 
 
+def test_pose_source_goes_to_robot_nodes_only():
+    args = [('safety', 'robot'), ('one_process', 'true'), ('pose_source', 'team_poses')]
+    got = includes(agents_launch_xml(['turtle0', 'turtle1'], 'agent.launch', args, 'robot_nodes.launch'))
+    assert all('pose_source' not in a for _, a in got[:2])            # agent.launch has no such arg
+    assert got[2][0] == 'robot_nodes.launch' and got[2][1]['pose_source'] == 'team_poses'
+
+
 @pytest.mark.parametrize('value, words', [('0', 'from 1 to the 2 agents'), ('3', 'from 1 to the 2 agents'),
                                           ('two', 'not a whole number'), ('1.5', 'not a whole number')])
 def test_bad_robot_processes_refused(value, words):

@@ -99,14 +99,14 @@ class FormationNode:
             # each kind throttled on its own: one fault must not hide another
             every(5.0, (id(self), 'pose', why[0]), rospy.logwarn, 'ignoring %s/robot_pose: %s' % (name, why[1]))
             return
-        stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
+        stamp = (msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()).to_sec()
         with self.lock:
             self.positions[i] = (p.x, p.y)
-            last = self.latest.note(i, stamp.to_sec(), time.monotonic())
-            if last is not None and stamp.to_sec() < last:
+            last = self.latest.note(i, stamp, time.monotonic())
+            if last is not None and stamp < last:
                 every(5.0, (id(self), 'backwards', name), rospy.logwarn,
                       '%s/robot_pose stamp went backwards (%.3f -> %.3f s): taking the newer message'
-                      % (name, last, stamp.to_sec()))
+                      % (name, last, stamp))
 
     def _seen(self):
         """Under the lock: index -> position of every agent whose pose is in."""

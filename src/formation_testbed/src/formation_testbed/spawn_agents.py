@@ -27,8 +27,10 @@ Private parameters:
                      the CPU of a simulated step
     ~restart_after   float, wall seconds without any agent's pose that mean a restart (2.0)
     ~wait_for_nodes  float, wall seconds to wait, before spawning, until every agent's pose has a
-                     subscriber and its cmd_vel a publisher (its pose_conv and controller are
-                     up), so that all robots start together however fast simulated time runs (30.0)
+                     subscriber (or, robot_nodes fed from /team_poses, a subscriber of that
+                     publishes its robot_pose) and its cmd_vel a publisher (its pose_conv and
+                     controller are up), so that all robots start together however fast
+                     simulated time runs (30.0)
 """
 import sys
 import threading
@@ -174,6 +176,16 @@ class Spawner:
             self.spawn(silent, strict=False)
 
 
+def pose_conv_up(agent, pubs, subs):
+    """Whether ``agent``'s pose_conv is up, from the master's {topic: nodes} of publishers and
+    subscribers: its pose topic has a subscriber, or (robot_nodes with ~pose_source team_poses)
+    a node that subscribes /team_poses publishes the agent's robot pose."""
+    if subs.get(rospy.resolve_name('%s/pose' % agent)):
+        return True
+    team = subs.get(rospy.resolve_name('/team_poses'), set())
+    return any(team & pubs.get(rospy.resolve_name('%s/%s' % (agent, t)), set()) for t in ('robot_pose', 'robot_pose_sent'))
+
+
 def wait_for_nodes(agents, timeout):
     """Waits until every agent's robot-side nodes are up (see ~wait_for_nodes)."""
     import rosgraph
@@ -189,8 +201,7 @@ def wait_for_nodes(agents, timeout):
         me = rospy.get_name()   # this node subscribes to the poses too: it does not count
         pubs = dict((t, set(n) - {me}) for t, n in pubs)
         subs = dict((t, set(n) - {me}) for t, n in subs)
-        missing = [a for a in agents
-                   if not subs.get(rospy.resolve_name('%s/pose' % a)) or not pubs.get(rospy.resolve_name('%s/cmd_vel' % a))]
+        missing = [a for a in agents if not pose_conv_up(a, pubs, subs) or not pubs.get(rospy.resolve_name('%s/cmd_vel' % a))]
         if not missing:
             return
         time.sleep(0.1)

@@ -28,6 +28,8 @@ class PoseConv(object):
     each published robot pose message directly, in this process (the one-process node hands
     them to the agent's own controller, as a nodelet manager passes messages between nodelets:
     no serialisation and no loopback connection); the topic is published all the same.
+    ``pose_topic`` None: no subscription; the host calls ``convert`` with each pose (the
+    one-process node fed from /team_poses).
     """
 
     def __init__(self, frame_id, child_frame_id, publish_tf, pose_topic='pose',
@@ -43,11 +45,15 @@ class PoseConv(object):
         else:
             self.broadcaster = None
         self._last_tf_stamp = None
-        self.sub = rospy.Subscriber(pose_topic, Pose, self.on_pose, queue_size=10)
+        self.sub = None if pose_topic is None else rospy.Subscriber(pose_topic, Pose, self.on_pose, queue_size=10)
 
     def on_pose(self, msg):
+        self.convert(msg.x, msg.y, msg.theta)
+
+    def convert(self, px, py, theta):
+        """One planar pose (m, m, rad) out as robot_pose (stamped now), to the local receivers and tf."""
         try:
-            (x, y, z), (qx, qy, qz, qw) = turtle_pose_to_pose3d(msg.x, msg.y, msg.theta)
+            (x, y, z), (qx, qy, qz, qw) = turtle_pose_to_pose3d(px, py, theta)
         except ValueError as err:
             # throttled per object: one process hosting many agents (robot_nodes) shows each one's
             every(LOG_PERIOD, (self.label, 'pose', id(self)), rospy.logwarn, '%s: dropping pose: %s' % (self.label, err))
