@@ -177,7 +177,9 @@ def read_config():
         fatal(problems)
     for text in warnings:
         rospy.logwarn('robot_nodes: ' + text)
-    return agents, remaps, tick, intra, per_agent, host_pc and pose_source, base_cmd_vel
+    # what feeds the hosted pose_convs: 'pose', 'team_poses', or None (none hosted)
+    pc_source = pose_source if host_pc else None
+    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel
 
 
 def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd_vel'):
@@ -199,16 +201,16 @@ def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
-    agents, remaps, tick, intra, per_agent, host_pc, base_cmd_vel = read_config()
+    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel = read_config()
     broadcaster = None
     controllers, rates, direct, filters, teams, convs = {}, {}, 0, 0, {}, {}
     for agent in agents:
         (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace), filt = per_agent[agent]
-        if host_pc and publish_tf and broadcaster is None:
+        if pc_source and publish_tf and broadcaster is None:
             broadcaster = tf2_ros.TransformBroadcaster()   # one /tf publisher for all
         pc_topics = robot_scope.topic_names(agent, PC, remaps[PC])
         topics = robot_scope.topic_names(agent, FTM, remaps[FTM])
-        local = host_pc and intra and topics['robot_pose'] == pc_topics['robot_pose']
+        local = bool(pc_source) and intra and topics['robot_pose'] == pc_topics['robot_pose']
         guard = _robot_filter(agent, *(filt or (None, None)), pose_topic=topics['robot_pose'], local_pose=local,
                               teams=teams, cmd_vel=base_cmd_vel)
         node = FirstTurnThenMoveNode(FirstTurnThenMove(**params), ftm_frame, timeout, workspace,
@@ -216,9 +218,9 @@ def main():
                                      service=robot_scope.service_names(agent, FTM)['set_enabled'],
                                      label='%s/%s' % (agent, FTM), local_pose=local,
                                      on_command=guard.on_wanted if guard else None)
-        if host_pc:
+        if pc_source:
             convs[agent] = PoseConv(frame_id, child, publish_tf,
-                                    pose_topic=pc_topics['pose'] if host_pc == 'pose' else None,
+                                    pose_topic=pc_topics['pose'] if pc_source == 'pose' else None,
                                     robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
                                     label='%s/%s' % (agent, PC),
                                     local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
@@ -227,11 +229,11 @@ def main():
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
-    if host_pc == 'team_poses':
+    if pc_source == 'team_poses':
         TeamPoseFeed(convs)   # its subscription keeps it
     groups = robot_scope.tick_groups(rates, tick)
-    hosted = ('a pose_conv (fed from /team_poses) and a first_turn_then_move each' if host_pc == 'team_poses' else
-              'a pose_conv and a first_turn_then_move each' if host_pc else
+    hosted = ('a pose_conv (fed from /team_poses) and a first_turn_then_move each' if pc_source == 'team_poses' else
+              'a pose_conv and a first_turn_then_move each' if pc_source else
               'a first_turn_then_move each (robot_pose from the localization)')
     if base_cmd_vel != 'cmd_vel':
         hosted += ', the bases on %s' % base_cmd_vel
