@@ -31,6 +31,7 @@ Subscribes (relative names): <agent>/robot_pose and <agent>/goal (geometry_msgs/
 import math
 import sys
 import threading
+import time
 
 import numpy as np
 import rospy
@@ -45,6 +46,7 @@ from formation_stabilization import config, markers, node_common
 from formation_msgs.msg import FormationStatus
 
 LOG_PERIOD = 5.0
+DRAIN_TIMEOUT = 1.0   # wall s the shutdown DELETEALL may wait for the writer threads
 TYPES = {markers.ARROW: Marker.ARROW, markers.CYLINDER: Marker.CYLINDER, markers.SPHERE: Marker.SPHERE,
          markers.LINE_STRIP: Marker.LINE_STRIP, markers.TEXT: Marker.TEXT_VIEW_FACING}
 
@@ -177,6 +179,21 @@ class MarkersNode:
             m.header.stamp = rospy.Time.now()
             m.pose.orientation.w = 1.0
             self.pub.publish(MarkerArray(markers=[m]))
+        # rospy closes every connection right after the shutdown hooks: the DELETEALL waits in each
+        # subscriber's writer queue, and on a loaded machine the writer thread ran too late and the
+        # scene stayed (markers.test failed so in CI). Give the writers up to a second to take it.
+        drain(self.pub, DRAIN_TIMEOUT)
+
+
+def drain(pub, timeout):
+    """Waits until every subscriber's writer thread of ``pub`` has taken its queued messages
+    (rospy's QueuedConnection), ``timeout`` wall s at most."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if not any(getattr(c, '_queue', None) for c in list(pub.impl.connections)):
+            time.sleep(0.05)      # taken: let the writer finish its write
+            return
+        time.sleep(0.01)
 
 
 def _number(problems, name, value, low, strict):
