@@ -29,6 +29,7 @@ from xml.sax.saxutils import quoteattr
 
 from formation_common import params as checks
 from formation_common.processes import supervise
+from formation_bringup.robot_scope import POSE_SOURCES
 from formation_stabilization import config, distributed
 
 SIMULATORS = ('headless', 'turtlesim', 'none')   # none: the robots' own localization and bases
@@ -56,7 +57,6 @@ def _true(value):
 ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel', 'pose_source')
 # robot_nodes.launch's args only, not agent.launch's
 ROBOT_NODES_ONLY = ('robot_processes', 'pose_source')
-POSE_SOURCES = ('pose', 'team_poses')   # pose_source:= (formation_bringup.robot_nodes)
 # {agent} in an arg's value is replaced by the agent's name (localization:=/vrpn_client_node/{agent}/pose)
 AGENT_FIELD = '{agent}'
 

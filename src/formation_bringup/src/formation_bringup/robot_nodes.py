@@ -85,7 +85,6 @@ from pose_conv.params import check_params as pose_conv_params
 
 LOG_PERIOD = 5.0
 PC, FTM, SF = 'pose_conv', 'first_turn_then_move', 'safety_filter'
-POSE_SOURCES = ('pose', 'team_poses')
 
 
 def fatal(problems):
@@ -149,8 +148,8 @@ def read_config():
     if checks.boolean(host_pc):
         problems.append('bad parameter ~pose_conv: ' + checks.boolean(host_pc))
     pose_source = rospy.get_param('~pose_source', 'pose')
-    if pose_source not in POSE_SOURCES:
-        problems.append('bad parameter ~pose_source: must be one of %s, got %r' % (', '.join(POSE_SOURCES), pose_source))
+    if pose_source not in robot_scope.POSE_SOURCES:
+        problems.append('bad parameter ~pose_source: must be one of %s, got %r' % (', '.join(robot_scope.POSE_SOURCES), pose_source))
     base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
     if not isinstance(base_cmd_vel, str) or not base_cmd_vel or base_cmd_vel.startswith('~') \
             or any(c.isspace() for c in base_cmd_vel):

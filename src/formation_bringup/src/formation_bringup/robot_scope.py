@@ -15,6 +15,9 @@ TOPICS = {
 }
 SERVICES = {'pose_conv': (), 'first_turn_then_move': ('set_enabled',)}
 TICKS = ('shared', 'per_agent')
+# What feeds the hosted pose_convs (robot_nodes' ~pose_source, the launch files' pose_source:=):
+# each its turtle's /<agent>/pose, or all of them the one /team_poses.
+POSE_SOURCES = ('pose', 'team_poses')
 
 
 def agent_namespace(agent):
