@@ -21,14 +21,13 @@ launch file given an unknown simulator, safety mode or base stops at once with a
 import json
 import os
 import sys
-import tempfile
 
 import rospkg
 import yaml
 from xml.sax.saxutils import quoteattr
 
 from formation_common import params as checks
-from formation_common.processes import supervise
+from formation_common.processes import roslaunch_generated
 from formation_bringup.robot_scope import POSE_SOURCES
 from formation_stabilization import config, distributed
 
@@ -189,12 +188,8 @@ def main(argv=None):
     per_agent = agent_params_args(cfg) if distributed_mode else None
     launch_dir = os.path.join(rospkg.RosPack().get_path('formation_bringup'), 'launch')
     agent_launch = os.path.join(launch_dir, 'agent.launch')
-    fd, out = tempfile.mkstemp(prefix='agents-', suffix='.launch',
-                               dir=os.environ.get('ROS_LOG_DIR') or None)
-    with os.fdopen(fd, 'w') as f:
-        f.write(agents_launch_xml(agents, agent_launch, args, os.path.join(launch_dir, 'robot_nodes.launch'),
-                                  per_agent))
-    # A node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
-    # machine) is escalated in seconds, not roslaunch's default 15 + 2 s: the parent roslaunch
-    # waits for this one, and a user's Ctrl-C should stop everything promptly.
-    sys.exit(supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out]))
+    # a node that ignores SIGINT (seen when it comes during a node's start-up on a loaded
+    # machine) is escalated in seconds: the parent roslaunch waits for this one
+    sys.exit(roslaunch_generated(agents_launch_xml(agents, agent_launch, args,
+                                                   os.path.join(launch_dir, 'robot_nodes.launch'), per_agent),
+                                 'agents'))

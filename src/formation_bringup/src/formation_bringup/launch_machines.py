@@ -16,13 +16,12 @@ that does not place every agent, an unknown safety mode or base stop it at once,
 """
 import os
 import sys
-import tempfile
 
 import rospkg
 import yaml
 
 from formation_bringup import hosts as hostfile
-from formation_common.processes import supervise
+from formation_common.processes import roslaunch_generated
 from formation_bringup.launch_agents import SAFETY, base_profiles
 from formation_stabilization import config, distributed
 
@@ -81,12 +80,8 @@ def main(argv=None):
                                        os.path.join(pkg, 'launch', 'robot.launch'),
                                        options.get('--env-loader') or os.path.join(pkg, 'scripts', 'robot_env.sh'),
                                        args)
-    fd, out = tempfile.mkstemp(prefix='machines-', suffix='.launch', dir=os.environ.get('ROS_LOG_DIR') or None)
-    with os.fdopen(fd, 'w') as f:
-        f.write(xml)
     for name in cfg.agents:
         h = hosts[name]
         sys.stdout.write('launch_machines: %s on %s%s\n' % (name, (h['user'] + '@') if h['user'] else '', h['address']))
     sys.stdout.flush()
-    # as launch_agents: a node that ignores SIGINT is escalated in seconds, not 15 + 2
-    sys.exit(supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', out]))
+    sys.exit(roslaunch_generated(xml, 'machines'))

@@ -232,6 +232,26 @@ def supervise(args, orphan_timeout=3.0):
     return 128 - code if code < 0 else code
 
 
+def roslaunch_generated(xml, prefix):
+    """Writes ``xml`` to a launch file of its own (``prefix``-XXXX.launch in $ROS_LOG_DIR, else
+    the temporary directory), runs roslaunch on it under ``supervise`` (a node that ignores
+    SIGINT is escalated in seconds, not roslaunch's default 15 + 2 s: a user's Ctrl-C should
+    stop everything promptly) and removes the file when roslaunch has ended, whichever way.
+    Returns roslaunch's exit code. For launch_agents and launch_machines, which write the
+    launch of a team they were given."""
+    import tempfile
+    fd, path = tempfile.mkstemp(prefix=prefix + '-', suffix='.launch', dir=os.environ.get('ROS_LOG_DIR') or None)
+    try:
+        with os.fdopen(fd, 'w') as f:
+            f.write(xml)
+        return supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', path])
+    finally:
+        try:
+            os.unlink(path)
+        except OSError:
+            pass
+
+
 def _terminate_is_exit():
     """rostest (and roslaunch) end a test past its time-limit with SIGINT, then SIGTERM: make
     SIGTERM unwind the stack too, so the ``finally`` of every ``started`` runs. Only in the

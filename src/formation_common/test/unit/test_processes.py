@@ -106,3 +106,51 @@ def test_supervise_passes_a_ctrl_c_on_to_a_child_out_of_its_process_group():
         os.killpg(proc.pid, signal.SIGINT)   # as roslaunch stops a node: its whole process group
         assert proc.wait(timeout=20.0) == 5
         assert _gone(orphan, within=1.0)
+
+
+GENERATED = ('import sys; from formation_common.processes import roslaunch_generated; '
+             'sys.exit(roslaunch_generated(sys.argv[1], "agents"))')
+
+
+def _fake_roslaunch(tmp_path, body):
+    """A ``roslaunch`` first on PATH: a shell that prints the path of its launch file (its last
+    argument) and the file's first line, then runs ``body``."""
+    import os
+    fake = tmp_path / 'bin' / 'roslaunch'
+    fake.parent.mkdir()
+    fake.write_text('#!/bin/sh\nfor f; do :; done\necho "$f"; echo "$(head -n 1 "$f")"\n' + body + '\n')
+    fake.chmod(0o755)
+    return dict(os.environ, PATH='%s:%s' % (fake.parent, os.environ['PATH']), ROS_LOG_DIR=str(tmp_path))
+
+
+def _generated(env, xml):
+    import os
+    import sys
+    env = dict(env, PYTHONPATH=os.pathsep.join(sys.path))
+    return processes.started([sys.executable, '-c', GENERATED, xml], stdout=subprocess.PIPE, text=True, env=env,
+                             preexec_fn=_ignore_sigint)
+
+
+def test_a_generated_launch_file_is_read_by_roslaunch_and_removed_after(tmp_path):
+    import os
+    env = _fake_roslaunch(tmp_path, 'exit 4')
+    with _generated(env, '<launch><!-- team --></launch>') as proc:
+        path = proc.stdout.readline().strip()
+        assert proc.stdout.readline().strip() == '<launch><!-- team --></launch>'
+        assert proc.wait(timeout=20.0) == 4, 'roslaunch\'s exit code is not passed on'
+    assert os.path.dirname(path) == str(tmp_path) and os.path.basename(path).startswith('agents-')
+    assert not os.path.exists(path), 'the generated launch file was left behind'
+
+
+def test_a_generated_launch_file_is_removed_after_a_ctrl_c(tmp_path):
+    import os
+    import signal
+    env = _fake_roslaunch(tmp_path, 'n=0; trap "n=1" INT; echo up; while [ $n -eq 0 ]; do sleep 0.05; done; exit 2')
+    with _generated(env, '<launch/>') as proc:
+        path = proc.stdout.readline().strip()
+        assert proc.stdout.readline().strip() == '<launch/>'
+        assert proc.stdout.readline().strip() == 'up'
+        assert os.path.exists(path)
+        os.killpg(proc.pid, signal.SIGINT)
+        assert proc.wait(timeout=20.0) == 2
+    assert not os.path.exists(path), 'the generated launch file was left behind after a Ctrl-C'
