@@ -24,6 +24,7 @@
   <exec_depend>python3-paramiko</exec_depend>
   <exec_depend>openssh-client</exec_depend>
   <exec_depend>formation_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>formation_common</exec_depend>
   <exec_depend>formation_stabilization</exec_depend>
   <exec_depend>formation_safety</exec_depend>

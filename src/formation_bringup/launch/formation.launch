@@ -35,6 +35,9 @@
   <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
   <arg name="pose_source" default="auto" doc="one_process:=true: what feeds the hosted pose_convs: pose (each turtle's own pose topic, as a separate pose_conv), team_poses (the headless simulator's one /team_poses a control period, which robot_nodes reads for its safety filters anyway: no message per turtle), auto (team_poses with sim:=headless and no localization, else pose)"/>
   <arg name="pose_source_mode" value="$(eval arg('pose_source') if arg('pose_source') != 'auto' else ('team_poses' if arg('one_process') and arg('sim') == 'headless' and arg('localization') == '' else 'pose'))"/>
+  <!-- robot_nodes fed from team_poses (and no lossy_relay) also publishes every robot_pose of a
+       period in one /robot_poses: the formation node and the emergency stop read that (robot_nodes.launch has the same rule) -->
+  <arg name="robot_poses" value="$(eval '/robot_poses' if arg('robots') and arg('one_process') and arg('pose_source_mode') == 'team_poses' and not arg('lossy') and arg('localization') == '' else '')"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -75,6 +78,7 @@
         name="formation_stabilization" output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <!-- the arena: the config's workspace, else the workspace arg -->
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <param name="robot_poses" value="$(arg robot_poses)"/>   <!-- '': one robot_pose subscription per agent -->
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
     <!-- with a filter: formations with slots closer than safety_distance are refused, under twice it warned of -->
@@ -86,6 +90,7 @@
   <node if="$(arg distributed)" pkg="formation_stabilization" type="formation_coordinator"
         name="formation_stabilization" output="screen" respawn="$(arg respawn)" required="$(arg required)">
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
+    <param name="robot_poses" value="$(arg robot_poses)"/>   <!-- '': one robot_pose subscription per agent -->
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
     <!-- with a filter: formations with slots closer than safety_distance are refused, under twice it warned of -->
@@ -108,6 +113,7 @@
   <node pkg="formation_safety" type="emergency_stop" name="emergency_stop" output="screen"
         respawn="$(arg respawn)" required="$(arg required)">
     <param name="pose_timeout" value="1.0"/>
+    <param name="robot_poses" value="$(arg robot_poses)"/>
   </node>
 
   <!-- safety:=robot with a simulator that has no team_poses of its own (sim:=turtlesim): every

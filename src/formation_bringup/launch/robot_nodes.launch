@@ -25,6 +25,10 @@
     <param name="base_cmd_vel" value="$(arg base_cmd_vel)"/>
     <param name="safety" value="$(arg safety_mode)"/>
     <param name="pose_source" value="$(arg pose_source)"/>
+    <!-- fed from team_poses, unless a lossy_relay sits in robot_pose: every robot_pose of a period
+         also in one /robot_poses, where formation.launch's formation node and emergency stop read
+         them (the same rule there) -->
+    <param name="robot_poses" value="$(eval '/robot_poses' if pose_source == 'team_poses' and not lossy and localization == '' else '')"/>
     <param if="$(eval tick != '')" name="tick" value="$(arg tick)"/>
   </node>
 </launch>

@@ -64,15 +64,24 @@ Private parameters:
                                  that gave no new pose gives no new robot_pose); robot_pose is
                                  stamped on arrival, as pose_conv stamps a Pose. Needs a
                                  team_poses publisher (the simulator's ~team_poses_rate).
+    ~robot_poses                 str ('': none): with ~pose_source team_poses, also publish the
+                                 robot_poses converted from each team_poses in one
+                                 formation_msgs/TeamPoses on this topic (formation.launch: /robot_poses),
+                                 where the formation node and the emergency stop read them (their
+                                 ~robot_poses): two deliveries a control period instead of two per
+                                 robot. Each robot's <agent>/robot_pose is published as before (to
+                                 whoever subscribes it). Every agent's pose_conv frame_id must agree.
 """
+import math
 import sys
 import threading
 
 import rospy
 import tf2_ros
 from formation_msgs.msg import TeamPoses
+from geometry_msgs.msg import Pose2D
 
-from formation_common.tick import run_ticks
+from formation_common.tick import loop_publisher, run_ticks
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode
 from first_turn_then_move.params import check_params as controller_params
@@ -99,9 +108,11 @@ class TeamPoseFeed:
     team_poses). Each robot's pose is converted once per new stamp. ``topic`` None: no
     subscription (the caller calls ``on_team``)."""
 
-    def __init__(self, convs, topic='/team_poses'):
+    def __init__(self, convs, topic='/team_poses', batch=None):
         self.convs = convs
         self.last = {}        # name -> stamp (s) of its latest pose converted
+        # a TeamPoses publisher (~robot_poses): every robot_pose converted from one message, in one
+        self.batch = batch
         # queue 1, as the filters' TeamCache on the same topic (rospy shares one queue): each
         # message has every robot's latest pose, so a newer one waiting makes an older one moot
         self.sub = rospy.Subscriber(topic, TeamPoses, self.on_team, queue_size=1) if topic else None
@@ -112,6 +123,7 @@ class TeamPoseFeed:
                   'robot_nodes: ignoring a team_poses with %d names, %d poses and %d stamps'
                   % (len(msg.names), len(msg.poses), len(msg.stamps)))
             return
+        done = []
         for name, p, t in zip(msg.names, msg.poses, msg.stamps):
             conv = self.convs.get(name)
             if conv is None:
@@ -121,7 +133,26 @@ class TeamPoseFeed:
             if last is not None and stamp <= last and last - stamp < 1.0:
                 continue      # no new pose of this robot (a time going back more than 1 s: a restart)
             self.last[name] = stamp
-            conv.convert(p.x, p.y, p.theta)
+            out = conv.convert(p.x, p.y, p.theta)
+            if out is not None:
+                done.append((name, out))
+        if self.batch is not None and done:
+            self.batch.publish(robot_poses(done))
+
+
+def robot_poses(done):
+    """One formation_msgs/TeamPoses of robot_pose messages ``done`` [(name, PoseStamped)], all in
+    one frame: what ~robot_poses publishes for the formation node and the emergency stop, one
+    message a control period instead of one per robot."""
+    msg = TeamPoses()
+    msg.header.stamp = done[0][1].header.stamp
+    msg.header.frame_id = done[0][1].header.frame_id
+    for name, out in done:
+        p, o = out.pose.position, out.pose.orientation
+        msg.names.append(name)
+        msg.poses.append(Pose2D(p.x, p.y, math.atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z))))
+        msg.stamps.append(out.header.stamp)
+    return msg
 
 
 def _getter(prefix):
@@ -150,6 +181,12 @@ def read_config():
     pose_source = rospy.get_param('~pose_source', 'pose')
     if pose_source not in robot_scope.POSE_SOURCES:
         problems.append('bad parameter ~pose_source: must be one of %s, got %r' % (', '.join(robot_scope.POSE_SOURCES), pose_source))
+    batch = rospy.get_param('~robot_poses', '')
+    if not isinstance(batch, str) or batch.startswith('~') or any(c.isspace() for c in batch):
+        problems.append('bad parameter ~robot_poses: a topic name or empty, got %r' % (batch,))
+    elif batch and (pose_source != 'team_poses' or not host_pc):
+        problems.append('bad parameter ~robot_poses: %s needs the pose_convs hosted here and fed from team_poses '
+                        '(~pose_source team_poses, ~pose_conv true)' % batch)
     base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
     if not isinstance(base_cmd_vel, str) or not base_cmd_vel or base_cmd_vel.startswith('~') \
             or any(c.isspace() for c in base_cmd_vel):
@@ -172,13 +209,17 @@ def read_config():
             problems += ['bad parameter %s: %s' % (n, r) for n, r in sf_problems]
             filt = filt and (filt, sf_opts)
         per_agent[agent] = (pc, ftm, filt)
+    frames = sorted({pc[0] for pc, _, _ in per_agent.values() if pc})
+    if batch and len(frames) > 1:
+        problems.append('bad parameter ~robot_poses: one message holds one frame, but the agents\' pose_conv '
+                        'frame_id are %s' % ', '.join(frames))
     if problems:
         fatal(problems)
     for text in warnings:
         rospy.logwarn('robot_nodes: ' + text)
     # what feeds the hosted pose_convs: 'pose', 'team_poses', or None (none hosted)
     pc_source = pose_source if host_pc else None
-    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel
+    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch
 
 
 def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd_vel'):
@@ -200,7 +241,7 @@ def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
-    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel = read_config()
+    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch = read_config()
     broadcaster = None
     controllers, rates, direct, filters, teams, convs = {}, {}, 0, 0, {}, {}
     for agent in agents:
@@ -229,11 +270,13 @@ def main():
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
     if pc_source == 'team_poses':
-        TeamPoseFeed(convs)   # its subscription keeps it
+        TeamPoseFeed(convs, batch=loop_publisher(batch, TeamPoses) if batch else None)   # its subscription keeps it
     groups = robot_scope.tick_groups(rates, tick)
     hosted = ('a pose_conv (fed from /team_poses) and a first_turn_then_move each' if pc_source == 'team_poses' else
               'a pose_conv and a first_turn_then_move each' if pc_source else
               'a first_turn_then_move each (robot_pose from the localization)')
+    if batch:
+        hosted += ', every robot_pose also in one %s a period' % batch
     if base_cmd_vel != 'cmd_vel':
         hosted += ', the bases on %s' % base_cmd_vel
     rospy.loginfo('robot_nodes: %d agents (%s), %s; %d tick '

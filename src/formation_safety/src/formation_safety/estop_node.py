@@ -17,9 +17,12 @@ Private parameters (defaults):
     ~rate          checks per second, ROS time (20.0)
     ~auto_release  a stop this node tripped itself ends once every robot's robot_pose is back
                    (false: it stays until released; a stop asked for always does)
+    ~robot_poses   a formation_msgs/TeamPoses topic with every robot_pose ('': none, one
+                   <agent>/robot_pose subscription each)
 
-Subscribes <agent>/robot_pose (geometry_msgs/PoseStamped) per agent and
-formation_stabilization/status (formation_msgs/FormationStatus).
+Subscribes <agent>/robot_pose (geometry_msgs/PoseStamped) per agent, or with ~robot_poses
+that one formation_msgs/TeamPoses (every robot_pose of a control period: robot_nodes'
+~robot_poses), and formation_stabilization/status (formation_msgs/FormationStatus).
 """
 import sys
 import threading
@@ -34,18 +37,23 @@ from formation_common import params as checks
 from formation_common.estop import TOPIC
 from formation_common.status import StatusWatcher, configured_agents, started
 from formation_common.tick import run_ticks
+from formation_msgs.msg import TeamPoses
 from formation_safety.estop import EmergencyStop
 
 
 class EmergencyStopNode:
-    def __init__(self, agents, pose_timeout, auto_release=False):
+    def __init__(self, agents, pose_timeout, auto_release=False, robot_poses=None):
         self.lock = threading.Lock()
         self.state = EmergencyStop(agents, pose_timeout, auto_release)
         self.pub = rospy.Publisher(TOPIC, Bool, queue_size=1, latch=True)
         self.reason_pub = rospy.Publisher('~reason', String, queue_size=1, latch=True)
         self.publish()
-        self.subs = [rospy.Subscriber('%s/robot_pose' % a, PoseStamped, self.on_pose, a, queue_size=1)
-                     for a in agents]
+        self.agents = set(agents)
+        if robot_poses:      # every robot_pose of a period in one message (robot_nodes' ~robot_poses)
+            self.subs = [rospy.Subscriber(robot_poses, TeamPoses, self.on_team, queue_size=1)]
+        else:
+            self.subs = [rospy.Subscriber('%s/robot_pose' % a, PoseStamped, self.on_pose, a, queue_size=1)
+                         for a in agents]
         self.srv = rospy.Service('/set_emergency_stop', SetBool, self.on_set)
         # armed once the formation has started (every robot seen, the first goals out): not while
         # the team starts up or spawn_agents places the turtles
@@ -65,6 +73,13 @@ class EmergencyStopNode:
     def on_pose(self, msg, agent):
         with self.lock:
             self.state.pose(agent, rospy.get_time(), time.monotonic())
+
+    def on_team(self, msg):
+        now, wall = rospy.get_time(), time.monotonic()
+        with self.lock:
+            for agent in msg.names:
+                if agent in self.agents:
+                    self.state.pose(agent, now, wall)
 
     def on_set(self, req):
         with self.lock:
@@ -99,16 +114,21 @@ def main():
     agents = configured_agents()
     timeout, rate = rospy.get_param('~pose_timeout', 1.0), rospy.get_param('~rate', 20.0)
     auto_release = rospy.get_param('~auto_release', False)
+    robot_poses = rospy.get_param('~robot_poses', '')
     problems = checks.named('~', [('agents', checks.names(agents)),
                                   ('auto_release', None if isinstance(auto_release, bool) else
                                    'must be true or false, got %r' % (auto_release,)),
                                   ('pose_timeout', checks.number(timeout, at_least=0.0)),
-                                  ('rate', checks.number(rate, above=0.0))])
+                                  ('rate', checks.number(rate, above=0.0)),
+                                  ('robot_poses', None if isinstance(robot_poses, str) and not robot_poses.startswith('~')
+                                   and not any(c.isspace() for c in robot_poses) else
+                                   'must be a topic name, or empty for one <agent>/robot_pose each, got %r'
+                                   % (robot_poses,))])
     if problems:
         for name, reason in problems:
             rospy.logfatal('emergency_stop: bad parameter %s: %s' % (name, reason))
         sys.exit(1)
-    node = EmergencyStopNode(agents, float(timeout), auto_release)
+    node = EmergencyStopNode(agents, float(timeout), auto_release, robot_poses)
     rospy.loginfo('emergency_stop: %d robots, pose timeout %g s%s; /set_emergency_stop true stops them all'
                   % (len(agents), float(timeout), ', released by itself when they are seen again' if auto_release else ''))
     threading.Thread(target=run_ticks, args=([node], float(rate)), name='ticks', daemon=True).start()

@@ -16,7 +16,8 @@ from . import algorithm
 
 DEFAULTS = {'h': 0.25, 'theta': 0.0, 'rate': 10.0, 'reached_tolerance': 0.1,
             'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None,
-            'safety_distance': 0.0}     # m the robots' safety filter keeps; 0: none (no spacing check)
+            'safety_distance': 0.0,     # m the robots' safety filter keeps; 0: none (no spacing check)
+            'robot_poses': ''}          # a TeamPoses topic of every robot_pose (robot_nodes'); '': one each
 REQUIRED = ('agents', 'adjacency', 'formations', 'formation')
 KNOWN = REQUIRED + tuple(DEFAULTS)      # every parameter the formation node reads
 
@@ -44,6 +45,7 @@ class Config:
     frame_id: str = DEFAULTS['frame_id']
     workspace: tuple = None           # (xmin, ymin, xmax, ymax) or None
     safety_distance: float = 0.0      # m between centres the robots' filter keeps, 0: no filter
+    robot_poses: str = ''             # TeamPoses topic with every robot_pose; '': <agent>/robot_pose each
     anchors: list = field(default_factory=list)
     warnings: list = field(default_factory=list)   # what start-up logs: slots the filter crowds
 
@@ -298,6 +300,10 @@ def from_params(params, dim=None):
     frame = frame_id(get['frame_id'])
     ws = workspace(get['workspace'])
     distance = number('safety_distance', get['safety_distance'], at_least=0.0)
+    batch = get['robot_poses']
+    if not isinstance(batch, str) or batch.startswith('~') or any(c.isspace() for c in batch):
+        raise ConfigError('robot_poses', 'must be a topic name, or empty for one <agent>/robot_pose each, got %r'
+                          % (batch,))
     warnings = []
     for name, z in shapes.items():
         why = fit_problem(z, ws)
@@ -315,7 +321,7 @@ def from_params(params, dim=None):
         rate=number('rate', get['rate'], above=0.0),
         reached_tolerance=number('reached_tolerance', get['reached_tolerance'], above=0.0),
         stale_timeout=number('stale_timeout', get['stale_timeout'], above=0.0),
-        frame_id=frame, safety_distance=distance, warnings=warnings,
+        frame_id=frame, safety_distance=distance, robot_poses=batch, warnings=warnings,
         anchors=[agents[i] for i in np.flatnonzero(algorithm.out_degrees(a) == 0)])
 
 

@@ -10,7 +10,8 @@ Publishes ~active_formation (formation_msgs/ActiveFormation, latched): the forma
 every agent follows (name, theta, Z*, change counter), at start-up and on every change.
 Services ~set_formation, ~set_rotation (as the central node's: a bad request gets success false
 and the reason), and ~set_paused (std_srvs/SetBool) with the latched ~paused (std_msgs/Bool)
-that every agent follows: true holds each robot where it is, false lets the agents go on. Monitoring only: subscribes <agent>/robot_pose of every agent and publishes
+that every agent follows: true holds each robot where it is, false lets the agents go on. Monitoring only: subscribes <agent>/robot_pose of every agent (or, with ~robot_poses, that
+one formation_msgs/TeamPoses, as the central node) and publishes
 ~shape_error (std_msgs/Float64, while every pose is fresh) and ~status
 (formation_msgs/FormationStatus, latched; on every change and once a second of ROS
 time), as the central node does. Like it, it sets no parameter at run time.
@@ -20,7 +21,6 @@ import time
 
 import rospy
 from formation_common.throttle import every
-from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 
 from formation_stabilization import algorithm, config, node_common
@@ -43,8 +43,7 @@ class Coordinator:
         self.active_pub = rospy.Publisher('~active_formation', ActiveFormation, queue_size=1, latch=True)
         self.status_pub = rospy.Publisher('~status', FormationStatus, queue_size=1, latch=True)
         self.error_pub = rospy.Publisher('~shape_error', Float64, queue_size=1)
-        self.subs = [rospy.Subscriber('%s/robot_pose' % a, PoseStamped, self._on_pose, i, queue_size=1)
-                     for i, a in enumerate(cfg.agents)]
+        self.subs = node_common.subscribe_robot_poses(cfg, self._take)
         self.last_status = None
         self.last_tick = None
         self.silent = []
@@ -65,16 +64,15 @@ class Coordinator:
         msg.positions = [float(v) for v in self.z.reshape(-1)]
         self.active_pub.publish(msg)
 
-    def _on_pose(self, msg, i):
-        p = msg.pose.position
-        why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
+    def _take(self, i, x, y, frame_id, stamp):
+        why = config.pose_problem(x, y, frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
             every(5.0, (id(self), 'pose', i, why[0]), rospy.logwarn,
                   'ignoring %s/robot_pose: %s' % (self.cfg.agents[i], why[1]))
             return
-        stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
+        stamp = stamp if not stamp.is_zero() else rospy.Time.now()
         with self.lock:
-            self.monitor.pose(i, p.x, p.y, stamp.to_sec(), time.monotonic())
+            self.monitor.pose(i, x, y, stamp.to_sec(), time.monotonic())
 
     def _select(self, name, z, theta):
         with self.lock:

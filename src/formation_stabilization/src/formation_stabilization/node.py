@@ -12,12 +12,17 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
     ~stale_timeout     seconds without a pose after which an agent counts as silent (2.0), of
                        ROS time and of wall time both (formation_common.silence)
     ~frame_id          frame of robot_pose and goal (world)
+    ~robot_poses       a formation_msgs/TeamPoses topic with every robot_pose ('': none, one
+                       <agent>/robot_pose subscription each)
     ~workspace         [xmin, ymin, xmax, ymax] of the arena (none): a pose outside it is ignored
                        (a localization fault), a goal is clamped to 0.45 m inside it
                        (config.WALL_MARGIN)
 
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
-(geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped).
+(geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped). With
+~robot_poses (a topic, '' by default) it subscribes that one formation_msgs/TeamPoses instead
+(every robot_pose of a control period in one message: robot_nodes' ~robot_poses, which
+formation.launch sets with one_process:=true fed from /team_poses), the same checks per robot.
 Publishes ~shape_error (std_msgs/Float64) at every update and ~status
 (formation_msgs/FormationStatus, latched): at once when something changes (a formation
 or rotation asked for, the first update with every pose, the formation reached or left, agents
@@ -69,8 +74,7 @@ class FormationNode:
         self.waiting = list(cfg.agents)
         self.silent = []
         self.last_status = None           # ROS time of the last status message
-        self.subs = [rospy.Subscriber('%s/robot_pose' % name, PoseStamped, self._on_pose, i, queue_size=1)
-                     for i, name in enumerate(cfg.agents)]
+        self.subs = node_common.subscribe_robot_poses(cfg, self._take)
         node_common.advertise_formation_services(
             cfg, DIM, lambda: (self.formation_name, self.z, self.theta), self._change)
         self.hold = Hold()
@@ -91,17 +95,17 @@ class FormationNode:
         self.reached = False              # under the tolerance for HOLD s, now
         self.reached_once = False         # logged 'reached in' for this formation
 
-    def _on_pose(self, msg, i):
-        p = msg.pose.position
+    def _take(self, i, x, y, frame_id, stamp):
+        """Agent i's robot pose (x, y in ``frame_id``, stamped ``stamp``), checked."""
         name = self.cfg.agents[i]
-        why = config.pose_problem(p.x, p.y, msg.header.frame_id, self.cfg.frame_id, self.cfg.workspace)
+        why = config.pose_problem(x, y, frame_id, self.cfg.frame_id, self.cfg.workspace)
         if why is not None:
             # each kind throttled on its own: one fault must not hide another
             every(5.0, (id(self), 'pose', why[0]), rospy.logwarn, 'ignoring %s/robot_pose: %s' % (name, why[1]))
             return
-        stamp = (msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()).to_sec()
+        stamp = (stamp if not stamp.is_zero() else rospy.Time.now()).to_sec()
         with self.lock:
-            self.positions[i] = (p.x, p.y)
+            self.positions[i] = (x, y)
             last = self.latest.note(i, stamp, time.monotonic())
             if last is not None and stamp < last:
                 every(5.0, (id(self), 'backwards', name), rospy.logwarn,

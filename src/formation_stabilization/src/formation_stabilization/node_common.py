@@ -1,6 +1,7 @@
 """ROS glue shared by the formation node, the coordinator and formation_agent: reading a node's
-private configuration, the formation services ~set_formation and ~set_rotation, the pause
-(~set_paused and ~paused), the ~status
+private configuration, the robot poses in (one <agent>/robot_pose each, or every one of a
+period in one ~robot_poses message), the formation services ~set_formation and ~set_rotation,
+the pause (~set_paused and ~paused), the ~status
 message of the two nodes that publish one, and the periodic loop of the nodes that tick.
 
 What is refused and why is config's (ROS-free, unit-tested): config.from_params /
@@ -13,12 +14,14 @@ import sys
 import numpy as np
 import rospy
 
+from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool, SetBoolResponse
 
+from formation_common.throttle import every
 from formation_common.tick import TickRate
 from formation_stabilization import config
-from formation_msgs.msg import FormationStatus
+from formation_msgs.msg import FormationStatus, TeamPoses
 from formation_msgs.srv import (SetFormation, SetFormationResponse, SetRotation,
                                          SetRotationResponse)
 
@@ -38,6 +41,35 @@ def read_private_config(known, parse, who):
     for text in getattr(cfg, 'warnings', ()):
         rospy.logwarn(text)
     return cfg
+
+
+def subscribe_robot_poses(cfg, take):
+    """The robot poses of ``cfg.agents`` in: ``take(i, x, y, frame_id, stamp)`` for agent i's
+    each. One <agent>/robot_pose (geometry_msgs/PoseStamped) subscription per agent, or with
+    ``cfg.robot_poses`` that one formation_msgs/TeamPoses (every robot_pose of a control period
+    in one message: robot_nodes' ~robot_poses), names not in the team ignored. Returns the
+    subscription of each agent, by index (the one shared subscription n times), whose
+    connections say whether its publisher is still there."""
+    if cfg.robot_poses:
+        index = {name: i for i, name in enumerate(cfg.agents)}
+        key = ('robot_poses', object())
+
+        def on_team(msg):
+            if not len(msg.names) == len(msg.poses) == len(msg.stamps):
+                every(5.0, key, rospy.logwarn, 'ignoring a %s with %d names, %d poses and %d stamps'
+                      % (cfg.robot_poses, len(msg.names), len(msg.poses), len(msg.stamps)))
+                return
+            for name, p, t in zip(msg.names, msg.poses, msg.stamps):
+                i = index.get(name)
+                if i is not None:
+                    take(i, p.x, p.y, msg.header.frame_id, t)
+        return [rospy.Subscriber(cfg.robot_poses, TeamPoses, on_team, queue_size=1)] * cfg.n
+
+    def on_pose(msg, i):
+        p = msg.pose.position
+        take(i, p.x, p.y, msg.header.frame_id, msg.header.stamp)
+    return [rospy.Subscriber('%s/robot_pose' % a, PoseStamped, on_pose, i, queue_size=1)
+            for i, a in enumerate(cfg.agents)]
 
 
 def advertise_formation_services(cfg, dim, current, select, followers=''):

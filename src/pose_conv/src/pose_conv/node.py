@@ -51,13 +51,14 @@ class PoseConv(object):
         self.convert(msg.x, msg.y, msg.theta)
 
     def convert(self, px, py, theta):
-        """One planar pose (m, m, rad) out as robot_pose (stamped now), to the local receivers and tf."""
+        """One planar pose (m, m, rad) out as robot_pose (stamped now), to the local receivers and tf.
+        Returns the robot_pose message (None: the pose was dropped)."""
         try:
             (x, y, z), (qx, qy, qz, qw) = turtle_pose_to_pose3d(px, py, theta)
         except ValueError as err:
             # throttled per object: one process hosting many agents (robot_nodes) shows each one's
             every(LOG_PERIOD, (self.label, 'pose', id(self)), rospy.logwarn, '%s: dropping pose: %s' % (self.label, err))
-            return
+            return None
         stamp = rospy.Time.now()
         out = PoseStamped()
         out.header.stamp = stamp
@@ -79,6 +80,7 @@ class PoseConv(object):
             t.transform.translation.z = z
             t.transform.rotation = out.pose.orientation
             self.broadcaster.sendTransform(t)
+        return out
 
 
 def main():
