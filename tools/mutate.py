@@ -126,6 +126,24 @@ MUTANTS = [
            ['rostest:formation_stabilization fast_clock.test'],
            'the central formation node counts a pose stale in ROS time as silence: poses lagging a '
            'free-running simulated clock stop the goals (the turtle1 stall at 50 and 100 turtles)'),
+    mutant('node_batch_takes_message_stamp', 'src/formation_stabilization/src/formation_stabilization/node_common.py',
+           'take(i, p.x, p.y, msg.header.frame_id, t)',
+           'take(i, p.x, p.y, msg.header.frame_id, msg.header.stamp)',
+           ['rostest:formation_stabilization faults.test batch:=true'],
+           'the formation node reading every robot_pose from one /robot_poses dates each robot by the '
+           'message, not by its own pose: an old pose in a fresh message looks fresh'),
+    mutant('batch_first_robot_only', 'src/formation_bringup/src/formation_bringup/robot_nodes.py',
+           'self.batch.publish(robot_poses(done))',
+           'self.batch.publish(robot_poses(done[:1]))',
+           ['src/formation_bringup/test/unit/test_team_pose_feed.py'],
+           'robot_nodes\' /robot_poses carries one robot of the period: the formation node and the '
+           'emergency stop wait for, or trip on, the others'),
+    mutant('estop_batch_ignored', 'src/formation_safety/src/formation_safety/estop_node.py',
+           '                if agent in self.agents:\n',
+           '                if agent not in self.agents:\n',
+           ['rostest:formation_bringup e2e.test formation:=square seed:=1 one_process:=true'],
+           'the emergency stop reading /robot_poses (one_process:=true) never sees a robot: once the '
+           'formation starts it stops every robot as silent'),
     mutant('silence_ros_time_only', 'src/formation_common/src/formation_common/silence.py',
            '    return age > timeout and wall_age > timeout',
            '    return age > timeout',

@@ -19,6 +19,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/node.test)
   add_rostest(test/faults.test)
+  add_rostest(test/faults.test ARGS batch:=true)   # the robot poses in one /robot_poses (~robot_poses)
   add_rostest(test/fast_clock.test)
   add_rostest(test/agent.test)
   # a large sparse graph (200 agents on a ring): the node holds it as CSR

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """rostest: the formation node ignores bad poses (non-finite, outside the workspace, wrong
 frame, stamps going backwards) with a warning, clamps goals into the workspace, stops its goals
-and names the agent when one goes silent, and resumes when it speaks again."""
+and names the agent when one goes silent, and resumes when it speaks again.
+
+With ``~batch`` true (faults.test batch:=true) the same, every robot pose sent in one
+formation_msgs/TeamPoses on /robot_poses (the node's ``~robot_poses``, robot_nodes' way), a
+silent robot one missing from it, a bad or old pose one robot's entry."""
 import math
 import threading
 import time
@@ -10,7 +14,8 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped
+from formation_msgs.msg import TeamPoses
+from geometry_msgs.msg import Pose2D, PoseStamped
 from rosgraph_msgs.msg import Log
 
 from formation_stabilization import algorithm
@@ -35,7 +40,11 @@ class Faults(unittest.TestCase):
             rospy.Subscriber('/%s/goal' % a, PoseStamped, cls._on_goal, i)
         cls.levelled = []                  # (level, msg) of every /rosout message
         cls.rosout = rospy.Subscriber('/rosout', Log, lambda m: (cls.logs.append(m.msg), cls.levelled.append((m.level, m.msg))))
-        cls.pubs = [rospy.Publisher('/%s/robot_pose' % a, PoseStamped, queue_size=10) for a in AGENTS]
+        cls.batch = rospy.get_param('~batch', False)
+        if cls.batch:
+            cls.pubs = [rospy.Publisher('/robot_poses', TeamPoses, queue_size=10)]
+        else:
+            cls.pubs = [rospy.Publisher('/%s/robot_pose' % a, PoseStamped, queue_size=10) for a in AGENTS]
         cls.timer = rospy.Timer(rospy.Duration(0.05), cls._publish)
         deadline = time.monotonic() + 10.0   # the node's log reaches us only once connected
         while cls.rosout.get_num_connections() == 0 and time.monotonic() < deadline:
@@ -58,12 +67,26 @@ class Faults(unittest.TestCase):
         return m
 
     @classmethod
+    def send(cls, poses, frame='world', stamp=None):
+        """Robot poses {i: (x, y)} out: one robot_pose each, or all in one TeamPoses (~batch)."""
+        stamp = stamp or rospy.Time.now()
+        if not cls.batch:
+            for i, (x, y) in poses.items():
+                cls.pubs[i].publish(cls.pose(x, y, frame, stamp))
+            return
+        msg = TeamPoses()
+        msg.header.stamp, msg.header.frame_id = rospy.Time.now(), frame
+        for i, (x, y) in sorted(poses.items()):
+            msg.names.append(AGENTS[i])
+            msg.poses.append(Pose2D(x, y, 0.0))
+            msg.stamps.append(stamp)
+        cls.pubs[0].publish(msg)
+
+    @classmethod
     def _publish(cls, _event):
         with cls.lock:
             pos, silent = cls.positions.copy(), set(cls.silent)
-        for i, pub in enumerate(cls.pubs):
-            if AGENTS[i] not in silent:
-                pub.publish(cls.pose(*pos[i]))
+        cls.send({i: tuple(pos[i]) for i in range(len(AGENTS)) if AGENTS[i] not in silent})
 
     def change(self, positions=None, silent=None):
         """Changes what the publisher sends, and puts it back after the test whatever happens
@@ -112,7 +135,6 @@ class Faults(unittest.TestCase):
         on is the one the good poses give. (Waiting until the goals are right again would not
         see it: the next good pose, 50 ms later, overwrites a bad one the node took.)"""
         self.assertLess(self.wait_goals(self.expect()), 1e-9)
-        pub = self.pubs[0]
         # each stamped as it is sent: one stamped 1 s before would make turtle0 silent (stale)
         bad = [(float('nan'), 1.0), (1.0, float('inf')), (20.0, 3.0), (-0.5, 3.0), (4.0, 4.0, 'map')]
         # turtle0's regular poses paused around each bad one: the node keeps only the newest
@@ -126,7 +148,7 @@ class Faults(unittest.TestCase):
             for b in bad:
                 self.change(silent={'turtle0'})
                 time.sleep(0.15)                    # no regular pose of turtle0 still on its way
-                pub.publish(self.pose(*b))
+                self.send({0: b[:2]}, *b[2:])
                 time.sleep(0.3)
                 with self.lock:
                     Faults.silent = set()
@@ -152,7 +174,7 @@ class Faults(unittest.TestCase):
             self.change(silent={'turtle1'})
             time.sleep(0.3)                     # no regular pose of turtle1 still on its way
             old = rospy.Time.now() - rospy.Duration(30.0)
-            self.pubs[1].publish(self.pose(8.5, 1.5, stamp=old))
+            self.send({1: (8.5, 1.5)}, stamp=old)
             seen = self.wait_log('went backwards', timeout=5.0)
             with self.lock:
                 Faults.silent = set()
@@ -197,7 +219,7 @@ class Faults(unittest.TestCase):
         del self.levelled[:]
         with self.lock:
             Faults.silent = {'turtle3'}
-        self.pubs[3].unregister()
+        self.pubs[-1].unregister()             # with ~batch: every robot's publisher
         self.assertTrue(self.wait_log('publisher gone', 'turtle3'))
         time.sleep(1.0)
         about = [(lv, m) for lv, m in self.levelled if 'turtle3' in m]

@@ -49,3 +49,51 @@ def test_inconsistent_message_ignored():
     assert a.got == []
     feed.on_team(team(1.0, {'turtle0': (1, 2, 0)}))
     assert a.got == [(1, 2, 0)]
+
+
+class StampedConv:
+    """A pose_conv whose convert gives its robot_pose message, stamped ``t`` (pose_conv's own
+    conversion: the position as it is, the heading as a quaternion)."""
+
+    def __init__(self, t):
+        self.t = t
+
+    def convert(self, x, y, theta):
+        import math
+        from geometry_msgs.msg import PoseStamped
+        out = PoseStamped()
+        out.header.stamp, out.header.frame_id = rospy.Time.from_sec(self.t), 'world'
+        out.pose.position.x, out.pose.position.y = x, y
+        out.pose.orientation.z, out.pose.orientation.w = math.sin(theta / 2), math.cos(theta / 2)
+        return out
+
+
+class Pub:
+    def __init__(self):
+        self.sent = []
+
+    def publish(self, msg):
+        self.sent.append(msg)
+
+
+def test_every_robot_pose_of_a_message_goes_out_in_one_batch():
+    import math
+    batch = Pub()
+    feed = TeamPoseFeed({'turtle0': StampedConv(7.0), 'turtle1': StampedConv(7.0), 'turtle2': Conv()},
+                        topic=None, batch=batch)
+    feed.on_team(team(1.0, {'turtle0': (1, 2, 0.5), 'turtle1': (3, 4, -2.5), 'turtle2': (5, 6, 0),
+                            'turtle9': (5, 5, 0)}))
+    assert len(batch.sent) == 1
+    msg = batch.sent[0]
+    # turtle2's pose was dropped by its pose_conv (convert gave None), turtle9 is not hosted
+    assert msg.names == ['turtle0', 'turtle1'] and msg.header.frame_id == 'world'
+    assert [(p.x, p.y) for p in msg.poses] == [(1, 2), (3, 4)]
+    assert [round(p.theta, 9) for p in msg.poses] == [0.5, -2.5]
+    assert [t.to_sec() for t in msg.stamps] == [7.0, 7.0]        # each robot_pose's own stamp
+    # nothing new of any hosted robot: no batch at all (not an empty one)
+    feed.on_team(team(1.0, {'turtle0': (1, 2, 0.5), 'turtle1': (3, 4, -2.5)}))
+    assert len(batch.sent) == 1
+    # only turtle1 new: a batch of turtle1 alone, so turtle0 is not made to look fresh
+    feed.on_team(team(1.05, {'turtle0': (1, 2, 0.5), 'turtle1': (3.1, 4, -2.5)}, stamps=[1.0, 1.05]))
+    assert [m.names for m in batch.sent] == [['turtle0', 'turtle1'], ['turtle1']]
+    assert math.isclose(batch.sent[-1].poses[0].x, 3.1)
