@@ -141,7 +141,7 @@ MUTANTS = [
     mutant('estop_batch_ignored', 'src/formation_safety/src/formation_safety/estop_node.py',
            '                if agent in self.agents:\n',
            '                if agent not in self.agents:\n',
-           ['rostest:formation_bringup e2e.test formation:=square seed:=1 one_process:=true'],
+           ['rostest:formation_bringup estop.test one_process:=true'],
            'the emergency stop reading /robot_poses (one_process:=true) never sees a robot: once the '
            'formation starts it stops every robot as silent'),
     mutant('silence_ros_time_only', 'src/formation_common/src/formation_common/silence.py',

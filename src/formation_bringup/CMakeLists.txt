@@ -70,6 +70,8 @@ if(CATKIN_ENABLE_TESTING)
   foreach(mode robot false central)
     add_rostest(test/estop.test ARGS safety:=${mode})
   endforeach()
+  # one process: the emergency stop reads every robot_pose from robot_nodes' one /robot_poses
+  add_rostest(test/estop.test ARGS one_process:=true)
   # series 1 from the close start with a TurtleBot 2's and a Burger's base (caps, acceleration,
   # latency, timeout, late noisy poses): the safety distance kept, the series passed
   # and series 2 (a turtle driven away: it coasts to rest before it counts as parked) and

@@ -8,7 +8,13 @@ last layer's output in every safety mode) and the simulator's own poses:
      is reached;
   2. turtle2's localization killed (its pose_conv, SIGKILL): /emergency_stop turns true by itself
      within pose_timeout (plus a control period), naming turtle2 in ~reason; every cmd_vel is zero
-     from a control period later on; a release is refused while turtle2 is silent, naming it."""
+     from a control period later on; a release is refused while turtle2 is silent, naming it.
+     With ``~one_process`` (estop.test one_process:=true: robot_nodes fed from /team_poses, the
+     emergency stop reading every robot_pose from the one /robot_poses) the localization killed
+     is robot_nodes, every robot's pose_conv at once: the stop trips within the same bounds and
+     names turtle2 among them, and a release is refused; the zero commands are not checked
+     there, since the process that would send them is the one killed (its robots' bases stop by
+     their command timeout: filter_kill.test)."""
 import math
 import os
 import signal
@@ -166,14 +172,16 @@ class EmergencyStop(unittest.TestCase):
         r = rospy.ServiceProxy('/formation_stabilization/set_formation', SetFormation)(name='line', positions=[])
         self.assertTrue(r.success, r.message)
         self.wait_driving()
-        os.kill(pid_of('/%s/pose_conv' % VICTIM), signal.SIGKILL)
+        one_process = rospy.get_param('~one_process', False)
+        killed = '/robot_nodes' if one_process else '/%s/pose_conv' % VICTIM
+        os.kill(pid_of(killed), signal.SIGKILL)
         t_kill = rospy.get_time()
         while self.watch.stopped_since() is None and time.monotonic() < self.deadline:
             time.sleep(0.02)
         t_stop = self.watch.stopped_since()
         self.assertIsNotNone(t_stop, 'the emergency stop did not trip when %s went silent' % VICTIM)
-        rospy.loginfo('estop_check: tripped %.3f s after %s pose_conv was killed (pose_timeout %.2f s): %s'
-                      % (t_stop - t_kill, VICTIM, timeout, self.watch.reason))
+        rospy.loginfo('estop_check: tripped %.3f s after %s was killed (pose_timeout %.2f s): %s'
+                      % (t_stop - t_kill, killed, timeout, self.watch.reason))
         # the last pose may have been up to a publish period before the kill
         # the last pose up to a step before the kill, the check's period, the hop to us, a loaded
         # machine (measured quiet: 1.02-1.04 s for a 1 s timeout)
@@ -183,7 +191,8 @@ class EmergencyStop(unittest.TestCase):
         while VICTIM not in self.watch.reason and time.monotonic() < wait:
             time.sleep(0.02)
         self.assertIn(VICTIM, self.watch.reason)
-        self.check_held(t_stop, 'tripped')
+        if not one_process:
+            self.check_held(t_stop, 'tripped')
         r = self.set_stop(False)
         self.assertFalse(r.success, 'released while %s is silent: %s' % (VICTIM, r.message))
         self.assertIn(VICTIM, r.message)
