@@ -10,11 +10,11 @@ last layer's output in every safety mode) and the simulator's own poses:
      within pose_timeout (plus a control period), naming turtle2 in ~reason; every cmd_vel is zero
      from a control period later on; a release is refused while turtle2 is silent, naming it.
      With ``~one_process`` (estop.test one_process:=true: robot_nodes fed from /team_poses, the
-     emergency stop reading every robot_pose from the one /robot_poses) the localization killed
-     is robot_nodes, every robot's pose_conv at once: the stop trips within the same bounds and
-     names turtle2 among them, and a release is refused; the zero commands are not checked
-     there, since the process that would send them is the one killed (its robots' bases stop by
-     their command timeout: filter_kill.test)."""
+     emergency stop reading every robot_pose from the one /robot_poses) the localization silenced
+     is robot_nodes, every robot's pose_conv at once, frozen (SIGSTOP) rather than killed: the
+     stop trips within the same bounds and names turtle2 among them, and a release is refused;
+     the zero commands are not checked there, since the process that would send them is the one
+     frozen (its robots' bases stop by their command timeout: filter_kill.test)."""
 import math
 import os
 import signal
@@ -173,14 +173,19 @@ class EmergencyStop(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         self.wait_driving()
         one_process = rospy.get_param('~one_process', False)
+        # one process: robot_nodes frozen (SIGSTOP), not killed: launch_agents' roslaunch would end
+        # with its only node, and the test launch with it (required)
         killed = '/robot_nodes' if one_process else '/%s/pose_conv' % VICTIM
-        os.kill(pid_of(killed), signal.SIGKILL)
+        pid = pid_of(killed)
+        if one_process:
+            self.addCleanup(os.kill, pid, signal.SIGCONT)
+        os.kill(pid, signal.SIGSTOP if one_process else signal.SIGKILL)
         t_kill = rospy.get_time()
         while self.watch.stopped_since() is None and time.monotonic() < self.deadline:
             time.sleep(0.02)
         t_stop = self.watch.stopped_since()
         self.assertIsNotNone(t_stop, 'the emergency stop did not trip when %s went silent' % VICTIM)
-        rospy.loginfo('estop_check: tripped %.3f s after %s was killed (pose_timeout %.2f s): %s'
+        rospy.loginfo('estop_check: tripped %.3f s after %s was stopped (pose_timeout %.2f s): %s'
                       % (t_stop - t_kill, killed, timeout, self.watch.reason))
         # the last pose may have been up to a publish period before the kill
         # the last pose up to a step before the kill, the check's period, the hop to us, a loaded
