@@ -93,6 +93,8 @@ CASES = [
     ('workspace non-finite', setter('workspace', [0.0, 0.0, NAN, 11.0]), '~workspace'),
     ('stale_timeout zero', setter('stale_timeout', 0.0), '~stale_timeout'),
     ('frame_id empty', setter('frame_id', ''), '~frame_id'),
+    ('robot_poses private', setter('robot_poses', '~robot_poses'), '~robot_poses'),
+    ('robot_poses not a string', setter('robot_poses', 3), '~robot_poses'),
     ('formation larger than the arena', _line_rows([[0, 0], [10, 10], [20, 20], [30, 30]]), '~formations/line'),
     ('safety_distance negative', setter('safety_distance', -0.5), '~safety_distance'),
     ('slots closer than the safety distance',

@@ -182,8 +182,8 @@ def read_config():
     if pose_source not in robot_scope.POSE_SOURCES:
         problems.append('bad parameter ~pose_source: must be one of %s, got %r' % (', '.join(robot_scope.POSE_SOURCES), pose_source))
     batch = rospy.get_param('~robot_poses', '')
-    if not isinstance(batch, str) or batch.startswith('~') or any(c.isspace() for c in batch):
-        problems.append('bad parameter ~robot_poses: a topic name or empty, got %r' % (batch,))
+    if checks.optional_topic(batch):
+        problems.append('bad parameter ~robot_poses: ' + checks.optional_topic(batch))
     elif batch and (pose_source != 'team_poses' or not host_pc):
         problems.append('bad parameter ~robot_poses: %s needs the pose_convs hosted here and fed from team_poses '
                         '(~pose_source team_poses, ~pose_conv true)' % batch)

@@ -77,6 +77,14 @@ def frame(value):
     return None
 
 
+def optional_topic(value):
+    """A topic name to subscribe or publish, or '' for none: a string, not private (~), with no
+    whitespace (rosgraph's finer rules are the node's to raise at the subscription)."""
+    if not isinstance(value, str) or value.startswith('~') or any(c.isspace() for c in value):
+        return 'must be a topic name, or empty for none, got %r' % (value,)
+    return None
+
+
 def workspace(value):
     """An arena [xmin, ymin, xmax, ymax] (a list or tuple) of finite numbers with xmin < xmax
     and ymin < ymax."""

@@ -179,3 +179,10 @@ def test_settings_merge_defaults_as_floats_or_say_what_is_wrong():
     with pytest.raises(ValueError) as e:
         checks.settings({'gain': 0, 'margin': -1}, defaults, validate)
     assert str(e.value) == 'gain must be > 0, got 0; margin must be >= 0, got -1'
+
+
+def test_optional_topic():
+    for ok in ('', '/robot_poses', 'robot_poses', 'a/b'):
+        assert checks.optional_topic(ok) is None, ok
+    for bad in ('~robot_poses', 'robot poses', 'x\n', None, 3, ['/a']):
+        assert "topic name" in checks.optional_topic(bad), bad

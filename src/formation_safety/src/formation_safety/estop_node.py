@@ -120,10 +120,7 @@ def main():
                                    'must be true or false, got %r' % (auto_release,)),
                                   ('pose_timeout', checks.number(timeout, at_least=0.0)),
                                   ('rate', checks.number(rate, above=0.0)),
-                                  ('robot_poses', None if isinstance(robot_poses, str) and not robot_poses.startswith('~')
-                                   and not any(c.isspace() for c in robot_poses) else
-                                   'must be a topic name, or empty for one <agent>/robot_pose each, got %r'
-                                   % (robot_poses,))])
+                                  ('robot_poses', checks.optional_topic(robot_poses))])
     if problems:
         for name, reason in problems:
             rospy.logfatal('emergency_stop: bad parameter %s: %s' % (name, reason))

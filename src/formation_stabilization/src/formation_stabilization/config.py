@@ -301,9 +301,7 @@ def from_params(params, dim=None):
     ws = workspace(get['workspace'])
     distance = number('safety_distance', get['safety_distance'], at_least=0.0)
     batch = get['robot_poses']
-    if not isinstance(batch, str) or batch.startswith('~') or any(c.isspace() for c in batch):
-        raise ConfigError('robot_poses', 'must be a topic name, or empty for one <agent>/robot_pose each, got %r'
-                          % (batch,))
+    need('robot_poses', checks.optional_topic(batch))
     warnings = []
     for name, z in shapes.items():
         why = fit_problem(z, ws)
