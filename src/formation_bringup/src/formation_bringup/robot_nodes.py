@@ -72,7 +72,6 @@ Private parameters:
                                  robot. Each robot's <agent>/robot_pose is published as before (to
                                  whoever subscribes it). Every agent's pose_conv frame_id must agree.
 """
-import math
 import sys
 import threading
 
@@ -86,6 +85,7 @@ from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode
 from first_turn_then_move.params import check_params as controller_params
 from formation_common import params as checks
+from formation_common.geometry import quaternion_yaw
 from formation_common.throttle import every
 from formation_bringup import robot_scope
 from formation_safety import robot_filter_node
@@ -150,7 +150,7 @@ def robot_poses(done):
     for name, out in done:
         p, o = out.pose.position, out.pose.orientation
         msg.names.append(name)
-        msg.poses.append(Pose2D(p.x, p.y, math.atan2(2.0 * (o.w * o.z + o.x * o.y), 1.0 - 2.0 * (o.y * o.y + o.z * o.z))))
+        msg.poses.append(Pose2D(p.x, p.y, quaternion_yaw(o.x, o.y, o.z, o.w)))   # finite: convert checked it
         msg.stamps.append(out.header.stamp)
     return msg
 
