@@ -13,7 +13,7 @@ PKGS=(
   # ROS, as the nodes, launch files and tests use it
   rosbash python3-rospy python3-rosbag python3-rostest python3-roslaunch python3-rosunit
   python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-rosmsg
-  python3-rosgraph python3-rospkg python3-genpy
+  python3-rosgraph python3-rospkg python3-roslib python3-genpy
   python3-std-msgs python3-geometry-msgs python3-std-srvs python3-rosgraph-msgs
   python3-tf2-ros python3-tf2-msgs python3-visualization-msgs
   # rviz:=true, and make picture (rviz under Xvfb, a screenshot through python3-pil's XCB grab)

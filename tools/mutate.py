@@ -144,6 +144,24 @@ MUTANTS = [
            ['rostest:formation_bringup estop.test one_process:=true'],
            'the emergency stop reading /robot_poses (one_process:=true) never sees a robot: once the '
            'formation starts it stops every robot as silent'),
+    mutant('cmd_batch_hides_cmd_vel', 'src/formation_bringup/src/formation_bringup/command_batch.py',
+           "    others = [c for c in conns if getattr(c, 'endpoint_id', None) != callerid]",
+           '    others = []',
+           ['src/formation_bringup/test/unit/test_command_batch.py',
+            'rostest:formation_bringup estop.test one_process:=true'],
+           'with the commands batched for the simulator (one_process:=true), each robot\'s cmd_vel reaches '
+           'nobody else: a bag, rostopic or a watchdog on the base command sees nothing'),
+    mutant('cmd_batch_first_robot_only', 'src/formation_bringup/src/formation_bringup/command_batch.py',
+           '        for name, cmd in items:\n',
+           '        for name, cmd in items[:1]:\n',
+           ['src/formation_bringup/test/unit/test_command_batch.py'],
+           'robot_nodes\' /team_cmd_vel carries one robot of the tick: the simulator drives one turtle and '
+           'the others coast to a stop'),
+    mutant('sim_team_commands_ignored', 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/node.py',
+           '    if team_cmd:\n        subscribe_team_commands(world, team_cmd)',
+           '    if False:\n        subscribe_team_commands(world, team_cmd)',
+           ['rostest:formation_bringup e2e.test formation:=square seed:=1 one_process:=true'],
+           'the simulator does not read ~team_cmd_vel: with one_process:=true no turtle moves'),
     mutant('silence_ros_time_only', 'src/formation_common/src/formation_common/silence.py',
            '    return age > timeout and wall_age > timeout',
            '    return age > timeout',
@@ -377,8 +395,8 @@ MUTANTS = [
            'launch_agents and launch_machines do not take in the nodes their roslaunch leaves running when it '
            'ends during start-up: orphans of init, they run on without a launch'),
     mutant('proc_supervise_same_group', 'src/formation_common/src/formation_common/processes.py',
-           'subprocess.Popen(list(args), process_group=0) if',
-           'subprocess.Popen(list(args)) if',
+           'subprocess.Popen(list(args), process_group=0, pass_fds=pass_fds) if',
+           'subprocess.Popen(list(args), pass_fds=pass_fds) if',
            ['src/formation_common/test/unit/test_processes.py'],
            'the supervised roslaunch stays in its parent\'s process group: the signal roslaunch sends that '
            'group reaches it twice (directly, and once more passed on)'),

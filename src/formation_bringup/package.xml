@@ -19,6 +19,7 @@
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>roslib</exec_depend>   <!-- launch_agents: is turtlesim_node installed (sim:=turtlesim) -->
   <exec_depend>python3-yaml</exec_depend>
   <!-- machines.launch: roslaunch's ssh (only recommended by roslaunch's Debian package) -->
   <exec_depend>python3-paramiko</exec_depend>

@@ -3,7 +3,7 @@ project(formation_msgs)
 
 find_package(catkin REQUIRED COMPONENTS geometry_msgs message_generation std_msgs)
 
-add_message_files(FILES ActiveFormation.msg FormationStatus.msg ScenarioEvent.msg TeamPoses.msg)
+add_message_files(FILES ActiveFormation.msg FormationStatus.msg ScenarioEvent.msg TeamCommands.msg TeamPoses.msg)
 add_service_files(FILES SetFormation.srv SetRotation.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 

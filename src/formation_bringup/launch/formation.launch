@@ -35,9 +35,15 @@
   <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
   <arg name="pose_source" default="auto" doc="one_process:=true: what feeds the hosted pose_convs: pose (each turtle's own pose topic, as a separate pose_conv), team_poses (the headless simulator's one /team_poses a control period, which robot_nodes reads for its safety filters anyway: no message per turtle), auto (team_poses with sim:=headless and no localization, else pose)"/>
   <arg name="pose_source_mode" value="$(eval arg('pose_source') if arg('pose_source') != 'auto' else ('team_poses' if arg('one_process') and arg('sim') == 'headless' and arg('localization') == '' else 'pose'))"/>
-  <!-- robot_nodes fed from team_poses (and no lossy_relay) also publishes every robot_pose of a
-       period in one /robot_poses: the formation node and the emergency stop read that (robot_nodes.launch has the same rule) -->
+  <!-- robot_nodes fed from team_poses (and no lossy_relay, no localization) also publishes every
+       robot_pose of a period in one /robot_poses: the formation node and the emergency stop read
+       that. Decided here only: launch_agents passes it on to robot_nodes.launch -->
   <arg name="robot_poses" value="$(eval '/robot_poses' if arg('robots') and arg('one_process') and arg('pose_source_mode') == 'team_poses' and not arg('lossy') and arg('localization') == '' else '')"/>
+  <!-- robot_nodes driving the headless simulator's turtles (no central filter between them, no
+       base topic of a lab's own): the commands of each tick in one /team_cmd_vel, which the
+       simulator reads instead of each robot's cmd_vel (still published to everyone else).
+       Decided here only: launch_agents passes it on to robot_nodes.launch -->
+  <arg name="team_cmd_vel" value="$(eval '/team_cmd_vel' if arg('robots') and arg('one_process') and arg('sim') == 'headless' and not arg('central_safety') and arg('base_cmd_vel') == 'cmd_vel' else '')"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -67,6 +73,7 @@
     <!-- safety:=robot: every robot's pose in one message, for the per-robot filters' neighbours
          (and, pose_source team_poses, for every robot's pose_conv in robot_nodes) -->
     <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') or arg('pose_source_mode') == 'team_poses' else 0.0)"/>
+    <param name="team_cmd_vel" value="$(arg team_cmd_vel)"/>   <!-- '': only each turtle's cmd_vel -->
     <!-- the robots' bases and localization (headless_turtlesim.bases); the pose noise seeded as the spawn -->
     <param name="base" value="$(arg base)"/>
     <param if="$(eval arg('base') != 'ideal')" name="noise_seed" value="$(arg seed)"/>
@@ -131,7 +138,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) robot_processes:=$(arg robot_processes) pose_source:=$(arg pose_source_mode) base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) robot_processes:=$(arg robot_processes) pose_source:=$(arg pose_source_mode) robot_poses:='$(arg robot_poses)' team_cmd_vel:='$(arg team_cmd_vel)' base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
 
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"

@@ -15,6 +15,13 @@
   <arg name="base_cmd_vel" default="cmd_vel"/>   <!-- as agent.launch's: the bases' velocity topic -->
   <arg name="tick" default=""/>   <!-- shared | per_agent (formation_bringup.robot_nodes); empty: leave ~tick as it is (shared) -->
   <arg name="pose_source" default="pose"/>   <!-- pose | team_poses: what feeds the hosted pose_convs (formation_bringup.robot_nodes ~pose_source) -->
+  <!-- pose_source team_poses: also every robot_pose of a period in one formation_msgs/TeamPoses on
+       this topic, for the nodes that read all of them (formation.launch decides, and gives the
+       same topic to its formation node and emergency stop); empty: none -->
+  <arg name="robot_poses" default=""/>
+  <!-- the commands of each tick in one formation_msgs/TeamCommands on this topic, for the
+       headless simulator (formation.launch decides); empty: each robot's cmd_vel only -->
+  <arg name="team_cmd_vel" default=""/>
   <arg name="name" default="robot_nodes"/>   <!-- the node's name: robot_nodes, or robot_nodes_2, ... with robot_processes:=N -->
   <node pkg="formation_bringup" type="robot_nodes" name="$(arg name)" respawn="$(arg respawn)">
     <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
@@ -25,10 +32,8 @@
     <param name="base_cmd_vel" value="$(arg base_cmd_vel)"/>
     <param name="safety" value="$(arg safety_mode)"/>
     <param name="pose_source" value="$(arg pose_source)"/>
-    <!-- fed from team_poses, unless a lossy_relay sits in robot_pose: every robot_pose of a period
-         also in one /robot_poses, where formation.launch's formation node and emergency stop read
-         them (the same rule there) -->
-    <param name="robot_poses" value="$(eval '/robot_poses' if pose_source == 'team_poses' and not lossy and localization == '' else '')"/>
+    <param name="robot_poses" value="$(arg robot_poses)"/>
+    <param name="team_cmd_vel" value="$(arg team_cmd_vel)"/>
     <param if="$(eval tick != '')" name="tick" value="$(arg tick)"/>
   </node>
 </launch>

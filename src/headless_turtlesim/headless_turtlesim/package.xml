@@ -13,7 +13,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>turtlesim</exec_depend>
-  <exec_depend>formation_msgs</exec_depend>   <!-- TeamPoses (~team_poses_rate) -->
+  <exec_depend>formation_msgs</exec_depend>   <!-- TeamPoses (~team_poses_rate), TeamCommands (~team_cmd_vel) -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

@@ -15,8 +15,11 @@ one_process:=true also includes robot_nodes.launch once: one process for every a
 pose_conv and first_turn_then_move; with robot_processes:=N too (default 1), N times, the
 agents split in order into N groups as equal as can be (nodes robot_nodes, robot_nodes_2, ...):
 a large team's robot side on several cores (robot_processes is not passed to agent.launch,
-nor pose_source, robot_nodes' ~pose_source: pose or team_poses, which needs --sim headless). --sim, safety:= and base:= are checked here, so that a
-launch file given an unknown simulator, safety mode or base stops at once with a message saying so.
+nor pose_source, robot_nodes' ~pose_source: pose or team_poses, which needs --sim headless,
+nor robot_poses and team_cmd_vel, robot_nodes' ~robot_poses and ~team_cmd_vel: the topics of its
+batch of robot_poses and of its commands, or empty). --sim, safety:= and base:= are checked here, so that a
+launch file given an unknown simulator, safety mode or base, or sim:=turtlesim where turtlesim is not
+installed, stops at once with a message saying so.
 """
 import json
 import os
@@ -53,9 +56,10 @@ def _true(value):
 
 
 # the args of robot_nodes.launch that launch_agents passes on (the rest are agent.launch's only)
-ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel', 'pose_source')
+ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel', 'pose_source', 'robot_poses',
+                    'team_cmd_vel')
 # robot_nodes.launch's args only, not agent.launch's
-ROBOT_NODES_ONLY = ('robot_processes', 'pose_source')
+ROBOT_NODES_ONLY = ('robot_processes', 'pose_source', 'robot_poses', 'team_cmd_vel')
 # {agent} in an arg's value is replaced by the agent's name (localization:=/vrpn_client_node/{agent}/pose)
 AGENT_FIELD = '{agent}'
 
@@ -120,6 +124,16 @@ def agents_launch_xml(agents, agent_launch, args=(), robot_nodes_launch=None, pe
     return '\n'.join(lines) + '\n'
 
 
+def node_installed(package, node_type):
+    """Whether roslaunch can find node ``node_type`` of ``package`` (this workspace has a
+    ``turtlesim`` package of its own, the messages only, so the package alone says nothing)."""
+    import roslib.packages
+    try:
+        return bool(roslib.packages.find_node(package, node_type))
+    except rospkg.ResourceNotFound:
+        return False
+
+
 def base_profiles():
     """The base:= names agent.launch knows: its caps files, config/base/NAME.yaml (the profiles
     of headless_turtlesim.bases)."""
@@ -136,6 +150,11 @@ def main(argv=None):
             sys.stderr.write('launch_agents: unknown sim:=%s (known: %s)\n' % (argv[1], ', '.join(SIMULATORS)))
             sys.exit(2)
         argv = argv[2:]
+    if sim == 'turtlesim' and not node_installed('turtlesim', 'turtlesim_node'):
+        # roslaunch would only print that it cannot launch turtlesim_node, and wait for ever
+        sys.stderr.write('launch_agents: sim:=turtlesim needs turtlesim\'s turtlesim_node, which is not installed '
+                         '(Debian has none; ROS Noetic: ros-noetic-turtlesim); sim:=headless is its drop-in\n')
+        sys.exit(2)
     if not argv:
         sys.stderr.write('usage: launch_agents [--sim headless|turtlesim|none] CONFIG.yaml [name:=value ...]\n')
         sys.exit(2)

@@ -71,6 +71,15 @@ Private parameters:
                                  ~robot_poses): two deliveries a control period instead of two per
                                  robot. Each robot's <agent>/robot_pose is published as before (to
                                  whoever subscribes it). Every agent's pose_conv frame_id must agree.
+    ~team_cmd_vel                str ('': none): send the commands each tick loop gives its robots'
+                                 bases in one formation_msgs/TeamCommands on this topic
+                                 (formation.launch: /team_cmd_vel, which the headless simulator
+                                 reads: one delivery a period instead of one per robot;
+                                 formation_bringup.command_batch). Each robot's cmd_vel is still
+                                 published to every other subscriber. Only for robots whose last
+                                 layer publishes /<agent>/cmd_vel (the simulator's turtle topic).
+    ~team_cmd_vel_reader         str ('/turtlesim'): the node that reads ~team_cmd_vel, to which
+                                 each robot's own cmd_vel is then not sent
 """
 import sys
 import threading
@@ -81,6 +90,7 @@ from formation_msgs.msg import TeamPoses
 from geometry_msgs.msg import Pose2D
 
 from formation_common.tick import loop_publisher, run_ticks
+from formation_bringup.command_batch import CommandBatch
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode
 from first_turn_then_move.params import check_params as controller_params
@@ -187,6 +197,12 @@ def read_config():
     elif batch and (pose_source != 'team_poses' or not host_pc):
         problems.append('bad parameter ~robot_poses: %s needs the pose_convs hosted here and fed from team_poses '
                         '(~pose_source team_poses, ~pose_conv true)' % batch)
+    team_cmd = rospy.get_param('~team_cmd_vel', '')
+    if checks.optional_topic(team_cmd):
+        problems.append('bad parameter ~team_cmd_vel: ' + checks.optional_topic(team_cmd))
+    reader = rospy.get_param('~team_cmd_vel_reader', '/turtlesim')
+    if not isinstance(reader, str) or not reader.startswith('/') or any(c.isspace() for c in reader):
+        problems.append('bad parameter ~team_cmd_vel_reader: a node\'s full name (/turtlesim), got %r' % (reader,))
     base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
     if not isinstance(base_cmd_vel, str) or not base_cmd_vel or base_cmd_vel.startswith('~') \
             or any(c.isspace() for c in base_cmd_vel):
@@ -219,7 +235,7 @@ def read_config():
         rospy.logwarn('robot_nodes: ' + text)
     # what feeds the hosted pose_convs: 'pose', 'team_poses', or None (none hosted)
     pc_source = pose_source if host_pc else None
-    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch
+    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch, (team_cmd, reader)
 
 
 def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd_vel'):
@@ -241,7 +257,9 @@ def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
-    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch = read_config()
+    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch, (team_cmd, reader) = read_config()
+    commands = CommandBatch(team_cmd, reader) if team_cmd else None
+    batched = []
     broadcaster = None
     controllers, rates, direct, filters, teams, convs = {}, {}, 0, 0, {}, {}
     for agent in agents:
@@ -264,6 +282,12 @@ def main():
                                     robot_pose_topic=pc_topics['robot_pose'], broadcaster=broadcaster,
                                     label='%s/%s' % (agent, PC),
                                     local=([node.on_pose] + ([guard.on_pose] if guard else [])) if local else ())
+        if commands is not None:
+            # the last layer before the base: the robot's own filter, else its controller
+            layer, attr = (guard, 'cmd_pub') if guard else (node, 'pub')
+            if getattr(layer, attr).resolved_name == robot_scope.agent_namespace(agent) + 'cmd_vel':
+                setattr(layer, attr, commands.publisher(agent, getattr(layer, attr)))
+                batched.append(agent)
         filters += guard is not None
         direct += local
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
@@ -279,6 +303,8 @@ def main():
         hosted += ', every robot_pose also in one %s a period' % batch
     if base_cmd_vel != 'cmd_vel':
         hosted += ', the bases on %s' % base_cmd_vel
+    if commands is not None:
+        hosted += ', the commands of %d of them in one %s a tick for %s' % (len(batched), team_cmd, reader)
     rospy.loginfo('robot_nodes: %d agents (%s), %s; %d tick '
                   'loop%s (%s)%s%s%s%s' % (
                       len(agents), ', '.join(agents), hosted, len(groups), '' if len(groups) == 1 else 's',
@@ -287,7 +313,7 @@ def main():
                       ''.join(', %s remapped %s' % (n, remaps[n]) for n in (PC, FTM) if remaps[n]),
                       ', %d safety filters in-process' % filters if filters else '',
                       '' if broadcaster else ', no tf'))
-    threads = [threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate),
+    threads = [threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate, commands),
                                 name='tick-%s' % group[0], daemon=True) for rate, group in groups]
     for t in threads:
         t.start()

@@ -90,3 +90,19 @@ def test_launch_agents_refuses_an_unknown_base(capsys):
         launch_agents.main([os.path.join(PKG, 'config', 'default.yaml'), 'base:=turtlebot4'])
     assert e.value.code == 2
     assert 'unknown base:=turtlebot4 (known: ideal, turtlebot2, turtlebot3)' in capsys.readouterr().err
+
+
+def test_launch_agents_refuses_sim_turtlesim_without_turtlesim(capsys, monkeypatch):
+    from formation_bringup import launch_agents
+    monkeypatch.setattr(launch_agents, 'node_installed', lambda package, node: package != 'turtlesim')
+    with pytest.raises(SystemExit) as e:
+        launch_agents.main(['--sim', 'turtlesim', os.path.join(PKG, 'config', 'default.yaml')])
+    assert e.value.code == 2
+    assert "sim:=turtlesim needs turtlesim's turtlesim_node, which is not installed" in capsys.readouterr().err
+
+
+def test_node_installed_looks_for_the_node_not_the_package():
+    from formation_bringup import launch_agents
+    assert launch_agents.node_installed('formation_bringup', 'launch_agents')
+    assert not launch_agents.node_installed('formation_bringup', 'no_such_node')
+    assert not launch_agents.node_installed('no_such_package', 'turtlesim_node')

@@ -196,7 +196,7 @@ def stop_orphans(timeout=3.0):
         time.sleep(0.05)
 
 
-def supervise(args, orphan_timeout=3.0):
+def supervise(args, orphan_timeout=3.0, pass_fds=()):
     """Runs ``args`` as a child in a process group of its own and waits for it, as ``exec``
     would but staying its parent: SIGINT, SIGTERM and SIGHUP sent here are passed on to it
     (once: a terminal's Ctrl-C or roslaunch's signal to this process group does not reach it
@@ -204,7 +204,8 @@ def supervise(args, orphan_timeout=3.0):
     and when it ends, whatever it left running is stopped (stop_orphans; this process
     is made a subreaper first, so that those orphans come here, not to init). For a roslaunch
     started by a node: roslaunch stopped while it is still starting nodes can leave some of
-    them running without a launch. Returns the child's exit code (128 + N for signal N)."""
+    them running without a launch. ``pass_fds``: file descriptors the child inherits. Returns
+    the child's exit code (128 + N for signal N)."""
     become_subreaper()
     # The handlers first: a signal that comes while the child starts is passed on once it has
     # started, and the child starts with each signal's default action (exec resets a handled
@@ -222,8 +223,8 @@ def supervise(args, orphan_timeout=3.0):
             pass
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, forward)
-    proc = subprocess.Popen(list(args), process_group=0) if sys.version_info >= (3, 11) \
-        else subprocess.Popen(list(args), preexec_fn=os.setpgrp)
+    proc = subprocess.Popen(list(args), process_group=0, pass_fds=pass_fds) if sys.version_info >= (3, 11) \
+        else subprocess.Popen(list(args), preexec_fn=os.setpgrp, pass_fds=pass_fds)
     started.append(proc)
     for signum in early:
         forward(signum, None)
@@ -233,23 +234,26 @@ def supervise(args, orphan_timeout=3.0):
 
 
 def roslaunch_generated(xml, prefix):
-    """Writes ``xml`` to a launch file of its own (``prefix``-XXXX.launch in $ROS_LOG_DIR, else
-    the temporary directory), runs roslaunch on it under ``supervise`` (a node that ignores
-    SIGINT is escalated in seconds, not roslaunch's default 15 + 2 s: a user's Ctrl-C should
-    stop everything promptly) and removes the file when roslaunch has ended, whichever way.
-    Returns roslaunch's exit code. For launch_agents and launch_machines, which write the
-    launch of a team they were given."""
+    """Runs roslaunch on ``xml``, a launch file that exists only as long as roslaunch runs, under
+    ``supervise`` (a node that ignores SIGINT is escalated in seconds, not roslaunch's default
+    15 + 2 s: a user's Ctrl-C should stop everything promptly). Returns roslaunch's exit code.
+    For launch_agents and launch_machines, which write the launch of a team they were given.
+
+    The file (``prefix``-XXXX.launch in $ROS_LOG_DIR, else the temporary directory) is unlinked
+    as soon as it is made, before it is written: roslaunch reads it through ``/dev/fd/N``, a
+    descriptor of it that it inherits. So no file is left behind however this process ends,
+    by SIGKILL too (roslaunch's escalation, a test's clean-up): the kernel frees it when the
+    last descriptor closes."""
     import tempfile
     fd, path = tempfile.mkstemp(prefix=prefix + '-', suffix='.launch', dir=os.environ.get('ROS_LOG_DIR') or None)
     try:
-        with os.fdopen(fd, 'w') as f:
+        os.unlink(path)
+        with os.fdopen(fd, 'w', closefd=False) as f:
             f.write(xml)
-        return supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2', path])
+        return supervise(['roslaunch', '--disable-title', '--sigint-timeout', '4', '--sigterm-timeout', '2',
+                          '/dev/fd/%d' % fd], pass_fds=(fd,))
     finally:
-        try:
-            os.unlink(path)
-        except OSError:
-            pass
+        os.close(fd)
 
 
 def _terminate_is_exit():

@@ -57,13 +57,20 @@ class TickRate(object):
         self.last = self._aligned(now) if now - target > self.period * 2 else target
 
 
-def run_ticks(nodes, rate_hz):
+def run_ticks(nodes, rate_hz, around=None):
     """Call tick() of every one of ``nodes`` at ``rate_hz`` (ROS time) until shutdown; a jump
-    of ROS time backwards drops what each had stored."""
+    of ROS time backwards drops what each had stored. ``around`` (robot_nodes' CommandBatch): its
+    begin() before each round of ticks and end() after it, in this thread."""
     rate = TickRate(rate_hz)
     while not rospy.is_shutdown():
-        for node in nodes:
-            node.tick()
+        if around is not None:
+            around.begin()
+        try:
+            for node in nodes:
+                node.tick()
+        finally:
+            if around is not None:
+                around.end()
         try:
             rate.sleep()
         except rospy.ROSTimeMovedBackwardsException:

@@ -127,30 +127,51 @@ def _generated(env, xml):
     import os
     import sys
     env = dict(env, PYTHONPATH=os.pathsep.join(sys.path))
-    return processes.started([sys.executable, '-c', GENERATED, xml], stdout=subprocess.PIPE, text=True, env=env,
-                             preexec_fn=_ignore_sigint)
+    return processes.started([sys.executable, '-c', GENERATED, xml], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                             text=True, env=env, preexec_fn=_ignore_sigint)
 
 
-def test_a_generated_launch_file_is_read_by_roslaunch_and_removed_after(tmp_path):
-    import os
-    env = _fake_roslaunch(tmp_path, 'exit 4')
+def _left(tmp_path):
+    """Launch files left in the generated file's directory ($ROS_LOG_DIR)."""
+    return sorted(p.name for p in tmp_path.iterdir() if p.name.endswith('.launch'))
+
+
+def test_a_generated_launch_file_is_read_by_roslaunch_and_never_left_on_disk(tmp_path):
+    env = _fake_roslaunch(tmp_path, 'echo up; read x; exit 4')
     with _generated(env, '<launch><!-- team --></launch>') as proc:
         path = proc.stdout.readline().strip()
         assert proc.stdout.readline().strip() == '<launch><!-- team --></launch>'
+        assert proc.stdout.readline().strip() == 'up'
+        assert path.startswith('/dev/fd/'), path
+        assert _left(tmp_path) == [], 'the generated launch file is on disk while roslaunch runs'
+        proc.stdin.close()
         assert proc.wait(timeout=20.0) == 4, 'roslaunch\'s exit code is not passed on'
-    assert os.path.dirname(path) == str(tmp_path) and os.path.basename(path).startswith('agents-')
-    assert not os.path.exists(path), 'the generated launch file was left behind'
+    assert _left(tmp_path) == []
 
 
-def test_a_generated_launch_file_is_removed_after_a_ctrl_c(tmp_path):
+def test_a_generated_launch_file_is_not_left_after_a_ctrl_c_or_a_sigkill(tmp_path):
     import os
     import signal
-    env = _fake_roslaunch(tmp_path, 'n=0; trap "n=1" INT; echo up; while [ $n -eq 0 ]; do sleep 0.05; done; exit 2')
+    env = _fake_roslaunch(tmp_path, 'n=0; trap "n=1" INT; echo up $$; while [ $n -eq 0 ]; do sleep 0.05; done; exit 2')
     with _generated(env, '<launch/>') as proc:
-        path = proc.stdout.readline().strip()
+        proc.stdout.readline()
         assert proc.stdout.readline().strip() == '<launch/>'
-        assert proc.stdout.readline().strip() == 'up'
-        assert os.path.exists(path)
+        assert proc.stdout.readline().startswith('up ')
         os.killpg(proc.pid, signal.SIGINT)
         assert proc.wait(timeout=20.0) == 2
-    assert not os.path.exists(path), 'the generated launch file was left behind after a Ctrl-C'
+    assert _left(tmp_path) == []
+    with _generated(env, '<launch/>') as proc:
+        proc.stdout.readline()
+        proc.stdout.readline()
+        up, pid = proc.stdout.readline().split()
+        assert up == 'up'
+        try:
+            proc.kill()   # the supervisor itself, as roslaunch's escalation or a test's clean-up can
+            proc.wait(timeout=20.0)
+            assert _left(tmp_path) == [], 'a SIGKILL left the generated launch file behind'
+        finally:
+            # the fake roslaunch, orphaned by the SIGKILL (no supervisor is left to stop it)
+            try:
+                os.kill(int(pid), signal.SIGKILL)
+            except ProcessLookupError:
+                pass

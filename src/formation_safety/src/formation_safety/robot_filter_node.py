@@ -127,9 +127,9 @@ class RobotFilterNode:
         if not local_wanted:
             self.subs.append(rospy.Subscriber(names['cmd_vel_wanted'], Twist, self.on_wanted_msg, queue_size=1))
 
-    def _warn(self, key, text):
+    def _warn(self, key, text, log=None):
         # throttled per object and kind: in robot_nodes one robot's warning must not hide another's
-        every(LOG_PERIOD, (self.label, key, id(self)), rospy.logwarn, '%s: %s' % (self.label, text))
+        every(LOG_PERIOD, (self.label, key, id(self)), log or rospy.logwarn, '%s: %s' % (self.label, text))
 
     def on_pose(self, msg):
         pose = planar_pose(msg, self.frame_id)
@@ -155,7 +155,9 @@ class RobotFilterNode:
             pose, pose_t = self.pose, self.pose_t
         others = self.team.others(self.name, now)
         if pose is None:
-            self._warn('no_pose', 'no robot_pose yet: zero velocity')
+            # the start-up (the robot not yet spawned or localised), as the formation node's
+            # "waiting for robot_pose": no fault, and the emergency stop watches a silent robot
+            self._warn('no_pose', 'waiting for its first robot_pose: zero velocity until then', rospy.loginfo)
             self.publish(0.0, 0.0)
             return
         res = self.filt.filter(pose, (v, w), others, now=now, pose_age=max(0.0, now - pose_t))

@@ -50,6 +50,7 @@ from formation_stabilization.pause import Hold
 DIM = 2  # the node works in the plane; a pose's z is ignored
 HOLD = 1.0          # s under reached_tolerance for the formation to count as reached
 STATUS_PERIOD = 1.0  # s of ROS time between status messages when nothing changes
+PROGRESS_HELD = 10.0  # s of ROS time between progress lines once the formation is reached (1 s before)
 
 
 class FormationNode:
@@ -207,8 +208,11 @@ class FormationNode:
         return changed
 
     def _progress(self, now, far):
-        """A progress line about once a second of ROS time."""
-        if self.last_progress is not None and 0.0 <= (now - self.last_progress).to_sec() < 1.0:
+        """A progress line about once a second of ROS time while the formation forms, every
+        PROGRESS_HELD s once it is reached (a formation held for minutes at 20x real time
+        would otherwise fill a terminal with the same line)."""
+        period = PROGRESS_HELD if self.reached else 1.0
+        if self.last_progress is not None and 0.0 <= (now - self.last_progress).to_sec() < period:
             return
         self.last_progress = now
         k = int(np.argmax(far))

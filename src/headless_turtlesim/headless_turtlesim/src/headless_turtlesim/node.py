@@ -37,6 +37,10 @@ Private parameters:
   ~pose_rate (Hz of simulated time; inf or above 62.5: every step), ~pose_latency (s, whole
       steps), ~pose_noise_xy (m), ~pose_noise_theta (rad): the pose topic's stream, Gaussian noise;
   ~noise_seed (int, 0): with the turtle's name, seeds its pose noise.
+  ~team_cmd_vel (str, '' = none): also take commands from this formation_msgs/TeamCommands
+      topic: each entry is applied to the turtle it names exactly as a message on that turtle's
+      cmd_vel (formation.launch, one_process:=true: /team_cmd_vel, robot_nodes' one message a
+      tick instead of one cmd_vel delivery per robot; names of no turtle are ignored).
   ~rospy_internals (bool, true): use the rospy 1.15 internals of
       headless_turtlesim.rospy_internals for speed; false (or another rospy) uses public API.
 
@@ -48,6 +52,8 @@ Topics:
   <turtle>/color_sensor (turtlesim/Color, published with the pose while it has subscribers).
   team_poses (formation_msgs/TeamPoses, published at ~team_poses_rate when it is > 0): every
       turtle's x, y, theta in frame world, stamped with the step's time.
+  ~team_cmd_vel's topic (formation_msgs/TeamCommands, subscribed when set): commands for
+      several turtles in one message, each as on its cmd_vel.
 
 Services:
   spawn (turtlesim/Spawn), kill (turtlesim/Kill), clear (std_srvs/Empty),
@@ -76,6 +82,26 @@ from headless_turtlesim.team_poses import TeamPosesPublisher
 from headless_turtlesim.world import World
 
 SPAWN_MARGIN = 1.0    # metres kept free along the walls by ~random_spawn
+
+
+def subscribe_team_commands(world, topic):
+    """Take every command of each formation_msgs/TeamCommands on ``topic`` (~team_cmd_vel) as a
+    message on the named turtle's cmd_vel, all at the step the message came (no queue limit:
+    two ticks' messages from one publisher in one read are both taken)."""
+    from formation_msgs.msg import TeamCommands
+
+    def on_batch(msg):
+        if len(msg.names) != len(msg.commands):
+            rospy.logwarn_throttle(1.0, 'Ignoring a %s with %d names and %d commands'
+                                   % (topic, len(msg.names), len(msg.commands)))
+            return
+        step = world.step_count
+        turtles = {t.name: t for t in list(world.turtles)}
+        for name, cmd in zip(msg.names, msg.commands):
+            t = turtles.get(name)
+            if t is not None and t.alive:
+                t.command(world, cmd, step)
+    return rospy.Subscriber(topic, TeamCommands, on_batch, queue_size=None)
 
 
 class ConfigError(Exception):
@@ -167,6 +193,9 @@ def main():
         if isinstance(team_rate, bool) or not valid(team_rate) or float(team_rate) < 0:
             raise ConfigError('~team_poses_rate must be a finite number of Hz >= 0 (0: off), got %r' % (team_rate,))
         base_name, base_fig, noise_seed = read_base()
+        team_cmd = rospy.get_param('~team_cmd_vel', '')
+        if not isinstance(team_cmd, str) or team_cmd.startswith('~') or any(c.isspace() for c in team_cmd):
+            raise ConfigError('~team_cmd_vel must be a topic name (or empty: none), got %r' % (team_cmd,))
         use_internals = rospy.get_param('~rospy_internals', True)
         if not isinstance(use_internals, bool):
             raise ConfigError('~rospy_internals must be true or false, got %r' % (use_internals,))
@@ -185,7 +214,8 @@ def main():
     # Pacing (sim time only): no step more than `pace` past any driven turtle's last command.
     pacer = Pacer(float(pace), DT, float(pace_timeout)) if sim_time and float(pace) > 0 else None
     stop = threading.Event()         # the step loop's stop flag, set from rospy's shutdown hook
-    team = TeamPosesPublisher(float(team_rate)) if float(team_rate) > 0 else None
+    team = TeamPosesPublisher(float(team_rate), publisher=internals.unqueued_publisher if sim_time else None) \
+        if float(team_rate) > 0 else None
     world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team,
                   base_fig, noise_seed)
     loop = StepLoop(world, float(factor), stop, float(publish_period) if sim_time else 0.0,
@@ -207,6 +237,9 @@ def main():
     if world.models:
         rospy.loginfo(bases.describe(base_name, base_fig))
     Services(world, path).advertise()
+    if team_cmd:
+        subscribe_team_commands(world, team_cmd)
+        rospy.loginfo('Taking commands from %s too (formation_msgs/TeamCommands)' % team_cmd)
 
     def on_shutdown():
         loop.shutdown()

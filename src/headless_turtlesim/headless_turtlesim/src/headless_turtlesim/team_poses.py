@@ -13,11 +13,16 @@ from headless_turtlesim.kinematics import DT
 class TeamPosesPublisher:
     """Publishes ``team_poses`` at the first step at or after each multiple of 1/rate s."""
 
-    def __init__(self, rate, frame_id='world', topic='team_poses'):
+    def __init__(self, rate, frame_id='world', topic='team_poses', publisher=None):
         self.period = 1.0 / rate
         self.frame_id = frame_id
         self.next = None
-        self.pub = rospy.Publisher(topic, TeamPoses, queue_size=1)
+        # ``publisher(topic, TeamPoses)``: under simulated time the node passes its unqueued one,
+        # as for the turtles' poses: a queued publisher hands the message to a writer thread per
+        # connection, which the step thread may outrun (poses half a second late at 50x real time,
+        # while the commands, which pace the simulator, kept coming); on wall time rospy's queue of 1
+        self.pub = publisher(topic, TeamPoses) if publisher is not None else \
+            rospy.Publisher(topic, TeamPoses, queue_size=1)
 
     def step(self, now, stamp, names, poses, ages=None):
         """``now`` s of the clock the simulator steps on, ``stamp`` the rospy.Time of the step,

@@ -49,15 +49,19 @@ class Turtle:
         ]
 
     def _on_cmd(self, msg, world):
+        # The step is read before the command is stored: a driver that ticked at the /clock of
+        # step P answers while step_count >= P, so the stamp is never later than the arrival,
+        # and never earlier than P (the pacer then lets the simulator reach the next tick).
+        self.command(world, msg, world.step_count)
+
+    def command(self, world, msg, step):
+        """Take a cmd_vel (``msg``, a geometry_msgs/Twist) that came at ``step``: from this
+        turtle's cmd_vel topic, or from a robot_nodes' formation_msgs/TeamCommands (the same)."""
         vx, vy, w = msg.linear.x, msg.linear.y, msg.angular.z
         if not valid(vx, vy, w):
             rospy.logwarn_throttle(1.0, 'Ignoring cmd_vel for [%s] with a non-finite or absurd value '
                                    '(linear.x=%g, linear.y=%g, angular.z=%g)' % (self.name, vx, vy, w))
             return
-        # The step is read before the command is stored: a driver that ticked at the /clock of
-        # step P answers while step_count >= P, so the stamp is never later than the arrival,
-        # and never earlier than P (the pacer then lets the simulator reach the next tick).
-        step = world.step_count
         self.cmd = (vx, vy, w, world.now())
         if world.pacer is not None:
             world.pacer.commanded(self, step)
