@@ -84,9 +84,3 @@ class BatchedPublisher:
             return
         items.append((self.name, msg))
         publish_except(self.pub, msg, self.batch.reader)
-
-    def get_num_connections(self):
-        return self.pub.get_num_connections()
-
-    def unregister(self):
-        self.pub.unregister()
