@@ -144,6 +144,13 @@ MUTANTS = [
            ['rostest:formation_bringup estop.test one_process:=true'],
            'the emergency stop reading /robot_poses (one_process:=true) never sees a robot: once the '
            'formation starts it stops every robot as silent'),
+    mutant('event_tick_before_poses', 'src/formation_bringup/src/formation_bringup/robot_nodes.py',
+           '        done = []\n        for name, p, t in zip(msg.names, msg.poses, msg.stamps):',
+           '        self.ticks and self.ticks.on_message(msg.header.stamp)\n'
+           '        done = []\n        for name, p, t in zip(msg.names, msg.poses, msg.stamps):',
+           ['src/formation_bringup/test/unit/test_team_pose_feed.py'],
+           'robot_nodes ticking on /team_poses (one_process:=true) ticks before it converts the message\'s '
+           'poses: each round drives on the last period\'s poses, the race the event ticks removed'),
     mutant('cmd_batch_hides_cmd_vel', 'src/formation_bringup/src/formation_bringup/command_batch.py',
            "    others = [c for c in conns if getattr(c, 'endpoint_id', None) != callerid]",
            '    others = []',

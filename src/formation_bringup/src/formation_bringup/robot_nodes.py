@@ -64,6 +64,11 @@ Private parameters:
                                  that gave no new pose gives no new robot_pose); robot_pose is
                                  stamped on arrival, as pose_conv stamps a Pose. Needs a
                                  team_poses publisher (the simulator's ~team_poses_rate).
+                                 Under simulated time with one tick loop (~tick shared, one
+                                 rate), the controllers then tick on the team_poses that
+                                 completes each period, after its /clock and its poses, in the
+                                 thread that read it, instead of on a timer woken by /clock
+                                 (formation_common.tick.EventTicks): no faster than team_poses come.
     ~robot_poses                 str ('': none): with ~pose_source team_poses, also publish the
                                  robot_poses converted from each team_poses in one
                                  formation_msgs/TeamPoses on this topic (formation.launch: /robot_poses),
@@ -89,7 +94,7 @@ import tf2_ros
 from formation_msgs.msg import TeamPoses
 from geometry_msgs.msg import Pose2D
 
-from formation_common.tick import loop_publisher, run_ticks
+from formation_common.tick import EventTicks, loop_publisher, run_ticks, wait_for_time
 from formation_bringup.command_batch import CommandBatch
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode
@@ -103,6 +108,7 @@ from pose_conv.node import PoseConv
 from pose_conv.params import check_params as pose_conv_params
 
 LOG_PERIOD = 5.0
+CLOCK_WAIT = 1.0      # wall s a team_poses waits for the /clock of its stamp (event ticks)
 PC, FTM, SF = 'pose_conv', 'first_turn_then_move', 'safety_filter'
 
 
@@ -118,8 +124,12 @@ class TeamPoseFeed:
     team_poses). Each robot's pose is converted once per new stamp. ``topic`` None: no
     subscription (the caller calls ``on_team``)."""
 
-    def __init__(self, convs, topic='/team_poses', batch=None):
+    def __init__(self, convs, topic='/team_poses', batch=None, ticks=None):
         self.convs = convs
+        # a formation_common.tick.EventTicks (simulated time, one tick loop): each message's
+        # poses, then the round of ticks its stamp completes, in this thread
+        self.ticks = ticks
+        self.late = False     # a /clock not come within CLOCK_WAIT (warned once)
         self.last = {}        # name -> stamp (s) of its latest pose converted
         # a TeamPoses publisher (~robot_poses): every robot_pose converted from one message, in one
         self.batch = batch
@@ -133,6 +143,12 @@ class TeamPoseFeed:
                   'robot_nodes: ignoring a team_poses with %d names, %d poses and %d stamps'
                   % (len(msg.names), len(msg.poses), len(msg.stamps)))
             return
+        if self.ticks is not None and not wait_for_time(msg.header.stamp, CLOCK_WAIT) and not self.late:
+            # the simulator writes a step's /clock before its team_poses: the time comes at once,
+            # read by another thread, unless no /clock comes at all (a team_poses from elsewhere)
+            self.late = True
+            rospy.logwarn('robot_nodes: a team_poses stamped %.3f s came %g wall s before the /clock of '
+                          'its time; ticking on it anyway' % (msg.header.stamp.to_sec(), CLOCK_WAIT))
         done = []
         for name, p, t in zip(msg.names, msg.poses, msg.stamps):
             conv = self.convs.get(name)
@@ -146,8 +162,20 @@ class TeamPoseFeed:
             out = conv.convert(p.x, p.y, p.theta)
             if out is not None:
                 done.append((name, out))
+        if self.ticks is not None:
+            # the commands first: the simulator, which waits for them, steps on while the
+            # robot poses go to the formation node and the emergency stop
+            self.ticks.on_message(msg.header.stamp)
         if self.batch is not None and done:
             self.batch.publish(robot_poses(done))
+        if self.ticks is not None:
+            if self.ticks.slower:
+                every(LOG_PERIOD * 12, ('robot_nodes', 'slow team_poses', id(self)), rospy.logwarn,
+                      'robot_nodes: the controllers tick on each /team_poses (one tick loop, simulated '
+                      'time), and team_poses came more than 1.5 periods apart three times in a row: ticks no '
+                      'faster than '
+                      'team_poses (the simulator\'s ~team_poses_rate below the controllers\' rate?)')
+                self.ticks.slower = False
 
 
 def robot_poses(done):
@@ -293,9 +321,18 @@ def main():
         # Client shutdown hooks run before rospy closes its connections: a last zero command each.
         rospy.on_shutdown(node.publish)
         controllers[agent], rates[agent] = node, rate
-    if pc_source == 'team_poses':
-        TeamPoseFeed(convs, batch=loop_publisher(batch, TeamPoses) if batch else None)   # its subscription keeps it
     groups = robot_scope.tick_groups(rates, tick)
+    # Fed from /team_poses under simulated time with one tick loop, the controllers tick on the
+    # team_poses that completes each period (formation_common.tick.EventTicks), in the thread
+    # that read it: each round sees its step's poses, as no timer thread woken by /clock can
+    # be sure to (doc/pacing.md, section 12).
+    events = None
+    if pc_source == 'team_poses' and len(groups) == 1 and not rospy.rostime.is_wallclock():
+        rate, group = groups[0]
+        events = EventTicks([controllers[a] for a in group], rate, commands)
+    if pc_source == 'team_poses':
+        TeamPoseFeed(convs, batch=loop_publisher(batch, TeamPoses) if batch else None,
+                     ticks=events)   # its subscription keeps it
     hosted = ('a pose_conv (fed from /team_poses) and a first_turn_then_move each' if pc_source == 'team_poses' else
               'a pose_conv and a first_turn_then_move each' if pc_source else
               'a first_turn_then_move each (robot_pose from the localization)')
@@ -306,15 +343,17 @@ def main():
     if commands is not None:
         hosted += ', the commands of %d of them in one %s a tick for %s' % (len(batched), team_cmd, reader)
     rospy.loginfo('robot_nodes: %d agents (%s), %s; %d tick '
-                  'loop%s (%s)%s%s%s%s' % (
+                  'loop%s (%s%s)%s%s%s%s' % (
                       len(agents), ', '.join(agents), hosted, len(groups), '' if len(groups) == 1 else 's',
                       ', '.join(sorted('%g Hz' % r for r in {r for r, _ in groups})),
+                      ', on each /team_poses that completes a period' if events else '',
                       ', robot_pose handed over in-process for %d' % direct if direct else '',
                       ''.join(', %s remapped %s' % (n, remaps[n]) for n in (PC, FTM) if remaps[n]),
                       ', %d safety filters in-process' % filters if filters else '',
                       '' if broadcaster else ', no tf'))
-    threads = [threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate, commands),
-                                name='tick-%s' % group[0], daemon=True) for rate, group in groups]
+    threads = [] if events else [
+        threading.Thread(target=run_ticks, args=([controllers[a] for a in group], rate, commands),
+                         name='tick-%s' % group[0], daemon=True) for rate, group in groups]
     for t in threads:
         t.start()
     rospy.spin()

@@ -18,6 +18,7 @@ class Conv:
 def team(t, poses, stamps=None):
     msg = TeamPoses()
     msg.header.frame_id = 'world'
+    msg.header.stamp = rospy.Time.from_sec(t)
     msg.names = list(poses)
     msg.poses = [Pose2D(*p) for p in poses.values()]
     msg.stamps = [rospy.Time.from_sec(s) for s in (stamps or [t] * len(poses))]
@@ -97,3 +98,31 @@ def test_every_robot_pose_of_a_message_goes_out_in_one_batch():
     feed.on_team(team(1.05, {'turtle0': (1, 2, 0.5), 'turtle1': (3.1, 4, -2.5)}, stamps=[1.0, 1.05]))
     assert [m.names for m in batch.sent] == [['turtle0', 'turtle1'], ['turtle1']]
     assert math.isclose(batch.sent[-1].poses[0].x, 3.1)
+
+
+def test_with_event_ticks_each_round_sees_the_poses_of_the_message_that_completes_its_period():
+    """Under simulated time robot_nodes ticks on team_poses (formation_common.tick.EventTicks):
+    after the message's /clock has come and its poses are converted, in the same thread."""
+    import rospy.rostime
+    from formation_common.tick import EventTicks
+
+    saved = rospy.rostime._rostime_current, rospy.rostime._rostime_initialized
+    rospy.rostime.set_rostime_initialized(True)
+    try:
+        a = Conv()
+        seen = []
+
+        class Controller:
+            def tick(self):
+                seen.append((rospy.rostime.get_rostime().to_sec(), a.got[-1] if a.got else None))
+
+        feed = TeamPoseFeed({'turtle0': a}, topic=None, ticks=EventTicks([Controller()], 20.0))
+        rospy.rostime._set_rostime(rospy.Time.from_sec(0.064))     # this step's /clock
+        feed.on_team(team(0.064, {'turtle0': (1, 2, 0)}))
+        rospy.rostime._set_rostime(rospy.Time.from_sec(0.080))
+        feed.on_team(team(0.080, {'turtle0': (1.5, 2, 0)}))         # inside the period: no tick
+        rospy.rostime._set_rostime(rospy.Time.from_sec(0.112))
+        feed.on_team(team(0.112, {'turtle0': (2, 2, 0)}))
+        assert seen == [(0.064, (1, 2, 0)), (0.112, (2, 2, 0))]
+    finally:
+        rospy.rostime._rostime_current, rospy.rostime._rostime_initialized = saved

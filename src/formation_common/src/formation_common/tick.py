@@ -1,5 +1,7 @@
 """The tick of every driver in ROS time (controllers, formation nodes, filters, scenario):
 rospy.Rate without its two slips under simulated time, and the loop that ticks nodes on it."""
+import time
+
 import rospy
 
 
@@ -57,20 +59,25 @@ class TickRate(object):
         self.last = self._aligned(now) if now - target > self.period * 2 else target
 
 
+def tick_round(nodes, around=None):
+    """One round: tick() of every one of ``nodes``; ``around`` (robot_nodes' CommandBatch): its
+    begin() before and end() after, in this thread."""
+    if around is not None:
+        around.begin()
+    try:
+        for node in nodes:
+            node.tick()
+    finally:
+        if around is not None:
+            around.end()
+
+
 def run_ticks(nodes, rate_hz, around=None):
     """Call tick() of every one of ``nodes`` at ``rate_hz`` (ROS time) until shutdown; a jump
-    of ROS time backwards drops what each had stored. ``around`` (robot_nodes' CommandBatch): its
-    begin() before each round of ticks and end() after it, in this thread."""
+    of ROS time backwards drops what each had stored. ``around``: as tick_round's."""
     rate = TickRate(rate_hz)
     while not rospy.is_shutdown():
-        if around is not None:
-            around.begin()
-        try:
-            for node in nodes:
-                node.tick()
-        finally:
-            if around is not None:
-                around.end()
+        tick_round(nodes, around)
         try:
             rate.sleep()
         except rospy.ROSTimeMovedBackwardsException:
@@ -96,3 +103,62 @@ def loop_publisher(topic, data_class, wall_queue=1):
     with warnings.catch_warnings():          # rospy warns about queue_size=None on purpose
         warnings.simplefilter('ignore', SyntaxWarning)
         return rospy.Publisher(topic, data_class, queue_size=None)
+
+
+def wait_for_time(stamp, timeout):
+    """Wait until ROS time is at least ``stamp`` (rospy.Time), ``timeout`` wall s at most (under
+    rospy's time condition, which /clock notifies); True if it came."""
+    cond = rospy.rostime.get_rostime_cond()
+    deadline = time.monotonic() + timeout
+    with cond:
+        while rospy.rostime.get_rostime() < stamp:
+            left = deadline - time.monotonic()
+            if left <= 0 or rospy.core.is_shutdown():
+                return False
+            cond.wait(min(left, 0.05))
+    return True
+
+
+class EventTicks(object):
+    """Ticks ``nodes`` on the message that completes each period, instead of on a timer.
+
+    For a process whose inputs all come in one message a period (robot_nodes fed from
+    /team_poses, the simulator's every pose of one step): ``on_message(stamp)`` with each
+    message's stamp, in the thread that took it in, ticks one round when the stamp reaches the
+    next whole multiple of the period (the step a TickRate would tick at: a message at every
+    step or once a period ticks at the same steps). The round then always sees that message's
+    poses: a timer thread woken by /clock ran before or after the thread that read the step's
+    poses, as the two threads happened to run (doc/pacing.md, section 12). A stamp that goes
+    back (a reset, a restarted simulator) drops what each node had stored, as a jump of ROS time
+    backwards does for run_ticks. Ticks come no more often than the messages: a stream slower
+    than the rate gets a throttled warning from the caller (``slower``: True once three gaps in a
+    row between two stamps were longer than 1.5 periods).
+    """
+
+    def __init__(self, nodes, rate_hz, around=None):
+        self.nodes, self.around = nodes, around
+        self.period_ns = int(round(1e9 / rate_hz))
+        self.next_ns = None
+        self.last_ns = None
+        self.slower = False
+        self.gaps = 0         # gaps of more than 1.5 periods in a row
+
+    def on_message(self, stamp):
+        """Tick a round if ``stamp`` (rospy.Time) completes a period; True if it did."""
+        ns = stamp.to_nsec()
+        if self.last_ns is not None:
+            if ns < self.last_ns:
+                for node in self.nodes:
+                    node.time_jumped()
+                self.next_ns = None
+            elif ns - self.last_ns > 1.5 * self.period_ns:
+                self.gaps += 1
+                self.slower = self.slower or self.gaps >= 3    # not one gap of a start or a pause
+            else:
+                self.gaps = 0
+        self.last_ns = ns
+        if self.next_ns is not None and ns < self.next_ns:
+            return False
+        tick_round(self.nodes, self.around)
+        self.next_ns = (ns // self.period_ns + 1) * self.period_ns
+        return True
