@@ -144,6 +144,12 @@ MUTANTS = [
            ['rostest:formation_bringup estop.test one_process:=true'],
            'the emergency stop reading /robot_poses (one_process:=true) never sees a robot: once the '
            'formation starts it stops every robot as silent'),
+    mutant('ftm_moves_after_shutdown', 'src/first_turn_then_move/src/first_turn_then_move/node.py',
+           '        if rospy.core.is_shutdown_requested():\n            v = w = 0.0',
+           '        if False:\n            v = w = 0.0',
+           ['src/first_turn_then_move/test/unit/test_shutdown_zero.py'],
+           'a controller\'s tick in flight when the shutdown hook sent its zero sends its motion after it: '
+           'the base drives on it until its timeout'),
     mutant('event_tick_before_poses', 'src/formation_bringup/src/formation_bringup/robot_nodes.py',
            '        done = []\n        for name, p, t in zip(msg.names, msg.poses, msg.stamps):',
            '        self.ticks and self.ticks.on_message(msg.header.stamp)\n'
