@@ -144,12 +144,13 @@ MUTANTS = [
            ['rostest:formation_bringup estop.test one_process:=true'],
            'the emergency stop reading /robot_poses (one_process:=true) never sees a robot: once the '
            'formation starts it stops every robot as silent'),
-    mutant('ftm_moves_after_shutdown', 'src/first_turn_then_move/src/first_turn_then_move/node.py',
-           '        if rospy.core.is_shutdown_requested():\n            v = w = 0.0',
-           '        if False:\n            v = w = 0.0',
-           ['src/first_turn_then_move/test/unit/test_shutdown_zero.py'],
-           'a controller\'s tick in flight when the shutdown hook sent its zero sends its motion after it: '
-           'the base drives on it until its timeout'),
+    mutant('moves_after_shutdown', 'src/formation_common/src/formation_common/estop.py',
+           '    return listener.active or rospy.core.is_shutdown_requested()',
+           '    return listener.active',
+           ['src/formation_common/test/unit/test_estop_halted.py',
+            'src/first_turn_then_move/test/unit/test_shutdown_zero.py'],
+           'a robot\'s last layer (controller, robot filter, central filter) with a tick in flight when the '
+           'shutdown hook sent its zero sends its motion after it: the base drives on it until its timeout'),
     mutant('event_tick_before_poses', 'src/formation_bringup/src/formation_bringup/robot_nodes.py',
            '        done = []\n        for name, p, t in zip(msg.names, msg.poses, msg.stamps):',
            '        self.ticks and self.ticks.on_message(msg.header.stamp)\n'
@@ -437,7 +438,7 @@ MUTANTS = [
            'base_cmd_vel:= is not the robot filter\'s output: a TurtleBot 2 never hears a command'),
     # --- the emergency stop ------------------------------------------------------------------------
     mutant('estop_filter_ignores_stop', 'src/formation_safety/src/formation_safety/robot_filter_node.py',
-           "        if self.estop.active:          # the lab's emergency stop: zero until released\n",
+           "        if estop.halted(self.estop):   # the lab's emergency stop (zero until released), or shutdown\n",
            "        if False:\n",
            ['rostest:formation_bringup estop.test safety:=robot'],
            'a robot\'s own filter (its last layer before the base) ignores the emergency stop: a controller '

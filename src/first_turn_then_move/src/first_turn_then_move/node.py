@@ -143,13 +143,7 @@ class FirstTurnThenMoveNode(object):
         self.publish(v, w)
 
     def publish(self, v=0.0, w=0.0):
-        if self.estop.active:          # the lab's emergency stop: zero until released
-            v = w = 0.0
-        # Once shutdown has begun, zero only: the shutdown hook's zero (rospy.on_shutdown(publish))
-        # runs in the middle of whatever the main thread was doing, so a tick in flight there,
-        # or in a tick thread, would otherwise send its command after it, and the base would
-        # drive on it until its timeout (test_6_zero_twist_on_shutdown caught it in CI).
-        if rospy.core.is_shutdown_requested():
+        if estop.halted(self.estop):   # the lab's emergency stop (zero until released), or shutdown
             v = w = 0.0
         cmd = Twist()
         cmd.linear.x, cmd.angular.z = v, w

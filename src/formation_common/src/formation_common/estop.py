@@ -27,6 +27,16 @@ class Listener:
         self.active = bool(msg.data)
 
 
+def halted(listener):
+    """True while ``listener``'s emergency stop is on, or once rospy's shutdown has begun: a
+    robot's last layer then sends zero only. rospy runs the shutdown hooks (each node's last
+    zero, rospy.on_shutdown) from its signal handler, in the middle of whatever the main thread
+    was doing: a tick in flight there, or in a tick thread, would otherwise send its motion after
+    that zero, and the base would drive on it until its timeout (first_turn_then_move's
+    test_6_zero_twist_on_shutdown caught it in CI)."""
+    return listener.active or rospy.core.is_shutdown_requested()
+
+
 def listener():
     """The process's one Listener (made on the first call, after rospy.init_node)."""
     global _listener

@@ -147,7 +147,7 @@ class RobotFilterNode:
         if not (math.isfinite(v) and math.isfinite(w)):
             self._warn('wanted', 'ignoring a non-finite cmd_vel_wanted')
             return
-        if self.estop.active:          # the lab's emergency stop: zero until released
+        if estop.halted(self.estop):   # the lab's emergency stop (zero until released), or shutdown
             self.publish(0.0, 0.0)
             return
         now = rospy.Time.now().to_sec()

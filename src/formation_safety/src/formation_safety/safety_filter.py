@@ -201,7 +201,7 @@ class SafetyFilterNode:
             if quiet:
                 every(LOG_PERIOD, (id(self), 'quiet'), rospy.loginfo,
                       'safety_filter: no robot_pose (yet, or its node stopped) from %s: zero velocity' % ', '.join(quiet))
-        stop = self.estop.active       # the lab's emergency stop: zero until released
+        stop = estop.halted(self.estop)   # the lab's emergency stop (zero until released), or shutdown
         for i in np.flatnonzero(active):
             cmd = Twist()
             if not stop:
