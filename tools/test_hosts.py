@@ -187,6 +187,26 @@ def keep_logs(lab_logs, out):
         if os.path.isdir(os.path.join(lab_logs, run_id)) and os.path.isdir(robots):
             shutil.copytree(robots, os.path.join(out, 'robots', run_id))
     print('test-hosts: the failed run\'s logs are in %s' % out, flush=True)
+    print_tails(out)
+
+
+def print_tails(out, lines=12):
+    """The last lines of every log of a failed run, on stdout: a run inside a bare root
+    (make test-fresh) loses its files with the root, and CI keeps only what was printed."""
+    for folder, _, files in sorted(os.walk(out)):
+        for name in sorted(files):
+            path = os.path.join(folder, name)
+            if not name.endswith('.log') or os.path.islink(path):
+                continue
+            try:
+                with open(path, errors='replace') as f:
+                    tail = f.readlines()[-lines:]
+            except OSError:
+                continue
+            if tail:
+                print('test-hosts: --- %s (last %d lines)' % (os.path.relpath(path, out), len(tail)))
+                sys.stdout.write(''.join(tail) if tail[-1].endswith('\n') else ''.join(tail) + '\n')
+    sys.stdout.flush()
 
 
 def one_run(n, results, keep, one_host=False, seed=None, faults=None):

@@ -16,6 +16,7 @@ with ~faults:
      message naming the robot and the address;
 and all along (checked last) no two robots closer than the safety distance.
 Figures (times, the message rate on each link) go to ~report (YAML) when it is set."""
+import math
 import os
 import re
 import subprocess
@@ -31,8 +32,9 @@ import rospy
 import rostest
 import yaml
 from rosgraph_msgs.msg import Log
-from geometry_msgs.msg import PoseStamped
-from std_msgs.msg import Bool
+from geometry_msgs.msg import PoseStamped, Twist
+from std_msgs.msg import Bool, String
+from turtlesim.msg import Pose
 
 from e2e_check import wait_formation
 from safety_check import Closest
@@ -61,14 +63,57 @@ def link_bytes(link):
 
 
 class Goals:
-    """The wall times of every agent's goal messages."""
+    """The wall times of every agent's goal messages, and its latest goal."""
 
     def __init__(self, agents):
         self.times = {a: [] for a in agents}
+        self.last = {}
         self.subs = [rospy.Subscriber('/%s/goal' % a, PoseStamped, self.on_goal, a) for a in agents]
 
     def on_goal(self, msg, a):
         self.times[a].append(time.monotonic())
+        self.last[a] = (msg.pose.position.x, msg.pose.position.y)
+
+
+class Robots:
+    """What each robot last did, as the lab sees it: its pose (the simulator's), the command its
+    base got (cmd_vel: when, and when it last moved), its filter's ~blocked. What a failed
+    formation says of the team: every robot held (the emergency stop), one robot silent, or a
+    robot that wants to move and is held by its filter (a deadlock)."""
+
+    def __init__(self, agents):
+        self.agents = agents
+        self.pose, self.cmd, self.moved, self.blocked = {}, {}, {}, {}
+        self.subs = []
+        for a in agents:
+            self.subs += [rospy.Subscriber('/%s/pose' % a, Pose, self.on_pose, a, queue_size=1),
+                          rospy.Subscriber('/%s/cmd_vel' % a, Twist, self.on_cmd, a, queue_size=1),
+                          rospy.Subscriber('/%s/safety_filter/blocked' % a, Bool, self.on_blocked, a)]
+
+    def on_pose(self, msg, a):
+        self.pose[a] = (msg.x, msg.y, time.monotonic())
+
+    def on_cmd(self, msg, a):
+        now = time.monotonic()
+        self.cmd[a] = (msg.linear.x, msg.angular.z, now)
+        if abs(msg.linear.x) > 1e-6 or abs(msg.angular.z) > 1e-6:
+            self.moved[a] = now
+
+    def on_blocked(self, msg, a):
+        self.blocked[a] = msg.data
+
+    def describe(self, goals):
+        """One line a robot: where it is, its goal, its last command and last motion (wall s ago)."""
+        now, out = time.monotonic(), []
+        for a in self.agents:
+            p, g, c = self.pose.get(a), goals.last.get(a), self.cmd.get(a)
+            out.append('%s: at %s, goal %s%s, cmd_vel %s, last moved %s, blocked %s' % (
+                a, '(%.2f, %.2f)' % p[:2] if p else 'none', '(%.2f, %.2f)' % g if g else 'none',
+                ' (%.2f m away)' % math.hypot(g[0] - p[0], g[1] - p[1]) if p and g else '',
+                '(%.2f, %.2f) %.1f s ago' % (c[0], c[1], now - c[2]) if c else 'none',
+                '%.1f s ago' % (now - self.moved[a]) if a in self.moved else 'never',
+                self.blocked.get(a, 'unknown')))
+        return '; '.join(out)
 
 
 class Silent:
@@ -113,6 +158,8 @@ class Hosts(unittest.TestCase):
         cls.goals = Goals(cls.agents)
         cls.silent = Silent()
         cls.stops = Stops()
+        cls.robots = Robots(cls.agents)
+        cls.formed = False           # the first formation reached (test 3): the fault tests start from it
         cls.switch = rospy.ServiceProxy(FS + '/set_formation', SetFormation)
         cls.links0 = {a: (time.monotonic(), link_bytes(r['lab_link'])) for a, r in cls.layout['robots'].items()}
 
@@ -123,6 +170,32 @@ class Hosts(unittest.TestCase):
         """The agents whose goals need ``victim``'s pose."""
         k = self.agents.index(victim)
         return [a for i, a in enumerate(self.agents) if self.adjacency[i][k] > 0]
+
+    def diagnosis(self, t0):
+        """What held the team, for a failure message: the emergency stop, the formation node's
+        silent and waiting agents, and each robot's pose, goal, command and filter."""
+        st = StatusWatcher(FS + '/status').wait(wall_timeout=5.0)
+        try:
+            reason = rospy.wait_for_message('/emergency_stop/reason', String, timeout=5.0).data
+        except rospy.ROSException:
+            reason = 'unknown (no /emergency_stop/reason)'
+        return ('emergency stop changes (wall s, on): %s, reason %r; formation node: %s; robots: %s' % (
+            [(round(t - t0, 1), v) for t, v in self.stops.changes[-6:]], reason,
+            'no status' if st is None else 'shape error %.3f, silent %s, waiting %s' % (
+                st.shape_error, list(st.silent), list(st.waiting)),
+            self.robots.describe(self.goals)))
+
+    def wait_formation(self, name, wall_limit):
+        """e2e_check.wait_formation, and on a failure what held the team."""
+        t0 = time.monotonic()
+        try:
+            return wait_formation(self, name, wall_limit)
+        except AssertionError as e:
+            raise AssertionError('%s; %s' % (e, self.diagnosis(t0))) from None
+
+    def needs_formation(self):
+        if not self.formed:
+            self.skipTest('the first formation was not reached (test_3 says what held the team)')
 
     def test_1_every_robot_node_runs_on_its_own_host(self):
         deadline = time.monotonic() + 180.0
@@ -164,16 +237,14 @@ class Hosts(unittest.TestCase):
         st = StatusWatcher(FS + '/status').wait(wall_timeout=120.0)
         self.assertIsNotNone(st, 'no status of the coordinator')
         t0 = time.monotonic()
-        try:
-            took, touched = wait_formation(self, st.formation, 400.0)
-        except AssertionError as e:      # say what held the team: the emergency stop, or not
-            raise AssertionError('%s; emergency stop changes (wall s, on): %s' % (
-                e, [(round(t - t0, 1), v) for t, v in self.stops.changes[-6:]])) from None
+        took, touched = self.wait_formation(st.formation, 300.0)
+        type(self).formed = True
         FIGURES['first_formation'] = {'formation': st.formation, 'sim_s': round(took, 2),
                                       'wall_s': round(time.monotonic() - t0, 1)}
         self.assertEqual(touched, [], 'a turtle touched a wall')
 
     def test_4_a_cut_link_stops_the_neighbours_and_the_team_recovers(self):
+        self.needs_formation()
         if not rospy.get_param('~faults'):
             self.skipTest('~faults false')
         victim = self.agents[VICTIM]
@@ -192,7 +263,7 @@ class Hosts(unittest.TestCase):
             sh('ip', 'link', 'set', link, 'up')
         back = time.monotonic()
         rospy.loginfo('hosts_check: %s link %s was down %.1f s' % (victim, link, back - cut))
-        took, _ = wait_formation(self, target, 300.0)
+        took, _ = self.wait_formation(target, 300.0)
         reached = time.monotonic() - 1.0      # wait_formation returns once it has held 1 s
         # the lab's emergency stop could not see turtle1 either: every robot held, then let go
         stopped, released = self.stops.first(True, cut), self.stops.first(False, back)
@@ -217,6 +288,7 @@ class Hosts(unittest.TestCase):
                                'return_to_formation_reached_s': round(reached - back, 1), 'formation': target}
 
     def test_5_a_bad_link_still_reaches_the_formation(self):
+        self.needs_formation()
         if not rospy.get_param('~faults'):
             self.skipTest('~faults false')
         victim = self.agents[VICTIM + 1]
@@ -239,7 +311,7 @@ class Hosts(unittest.TestCase):
                 r = self.switch(name=target, positions=[])
                 self.assertTrue(r.success, r.message)
                 t0 = time.monotonic()
-                wait_formation(self, target, 300.0)
+                self.wait_formation(target, 300.0)
                 FIGURES['bad_link'] = {'robot': victim, 'delay_s': BAD_DELAY, 'loss': BAD_LOSS, 'formation': target,
                                        'wall_s': round(time.monotonic() - t0 - 1.0, 1),
                                        'emergency_stops': sum(1 for t, v in self.stops.changes if v and t >= t0)}

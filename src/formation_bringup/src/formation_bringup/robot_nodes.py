@@ -169,13 +169,12 @@ class TeamPoseFeed:
         if self.batch is not None and done:
             self.batch.publish(robot_poses(done))
         if self.ticks is not None:
-            if self.ticks.slower:
+            if self.ticks.take_slower():
                 every(LOG_PERIOD * 12, ('robot_nodes', 'slow team_poses', id(self)), rospy.logwarn,
                       'robot_nodes: the controllers tick on each /team_poses (one tick loop, simulated '
-                      'time), and team_poses came more than 1.5 periods apart three times in a row: ticks no '
-                      'faster than '
-                      'team_poses (the simulator\'s ~team_poses_rate below the controllers\' rate?)')
-                self.ticks.slower = False
+                      'time), and team_poses came more than 1.5 periods apart three times in a row: ticks '
+                      'no faster than team_poses (the simulator\'s ~team_poses_rate below the controllers\' '
+                      'rate?)')
 
 
 def robot_poses(done):
@@ -229,12 +228,11 @@ def read_config():
     if checks.optional_topic(team_cmd):
         problems.append('bad parameter ~team_cmd_vel: ' + checks.optional_topic(team_cmd))
     reader = rospy.get_param('~team_cmd_vel_reader', '/turtlesim')
-    if not isinstance(reader, str) or not reader.startswith('/') or any(c.isspace() for c in reader):
-        problems.append('bad parameter ~team_cmd_vel_reader: a node\'s full name (/turtlesim), got %r' % (reader,))
+    if checks.node_name(reader):
+        problems.append('bad parameter ~team_cmd_vel_reader: ' + checks.node_name(reader))
     base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
-    if not isinstance(base_cmd_vel, str) or not base_cmd_vel or base_cmd_vel.startswith('~') \
-            or any(c.isspace() for c in base_cmd_vel):
-        problems.append('bad parameter ~base_cmd_vel: a topic name, got %r' % (base_cmd_vel,))
+    if checks.topic(base_cmd_vel):
+        problems.append('bad parameter ~base_cmd_vel: ' + checks.topic(base_cmd_vel))
     if problems:
         fatal(problems)
     per_agent, warnings = {}, []

@@ -77,11 +77,27 @@ def frame(value):
     return None
 
 
-def optional_topic(value):
-    """A topic name to subscribe or publish, or '' for none: a string, not private (~), with no
+def topic(value):
+    """A topic name to subscribe or publish: a non-empty string, not private (~), with no
     whitespace (rosgraph's finer rules are the node's to raise at the subscription)."""
-    if not isinstance(value, str) or value.startswith('~') or any(c.isspace() for c in value):
+    if not isinstance(value, str) or not value or value.startswith('~') or any(c.isspace() for c in value):
+        return 'must be a topic name, got %r' % (value,)
+    return None
+
+
+def optional_topic(value):
+    """A topic name (``topic``), or '' for none."""
+    if value != '' and topic(value) is not None:
         return 'must be a topic name, or empty for none, got %r' % (value,)
+    return None
+
+
+def node_name(value):
+    """A node's full graph name: '/' and one or more base names joined by '/' (/turtlesim,
+    /lab/turtlesim)."""
+    if not isinstance(value, str) or not value.startswith('/') or \
+            any(base_name(part) is not None for part in value[1:].split('/')):
+        return 'must be a node\'s full name (/turtlesim), got %r' % (value,)
     return None
 
 

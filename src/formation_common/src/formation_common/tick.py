@@ -131,8 +131,8 @@ class EventTicks(object):
     poses, as the two threads happened to run (doc/pacing.md, section 12). A stamp that goes
     back (a reset, a restarted simulator) drops what each node had stored, as a jump of ROS time
     backwards does for run_ticks. Ticks come no more often than the messages: a stream slower
-    than the rate gets a throttled warning from the caller (``slower``: True once three gaps in a
-    row between two stamps were longer than 1.5 periods).
+    than the rate gets a throttled warning from the caller (``take_slower()``: True once three
+    gaps in a row between two stamps were longer than 1.5 periods, since it was last taken).
     """
 
     def __init__(self, nodes, rate_hz, around=None):
@@ -142,6 +142,11 @@ class EventTicks(object):
         self.last_ns = None
         self.slower = False
         self.gaps = 0         # gaps of more than 1.5 periods in a row
+
+    def take_slower(self):
+        """True if the stream was found slower than the rate since the last call (then cleared)."""
+        slower, self.slower = self.slower, False
+        return slower
 
     def on_message(self, stamp):
         """Tick a round if ``stamp`` (rospy.Time) completes a period; True if it did."""

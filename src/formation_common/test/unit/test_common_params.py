@@ -186,3 +186,17 @@ def test_optional_topic():
         assert checks.optional_topic(ok) is None, ok
     for bad in ('~robot_poses', 'robot poses', 'x\n', None, 3, ['/a']):
         assert "topic name" in checks.optional_topic(bad), bad
+
+
+def test_topic_is_never_empty():
+    for ok in ('/cmd_vel', 'cmd_vel', 'mobile_base/commands/velocity'):
+        assert checks.topic(ok) is None, ok
+    for bad in ('', '~cmd_vel', 'cmd vel', None, 3):
+        assert "topic name" in checks.topic(bad), bad
+
+
+def test_node_name_is_a_full_graph_name():
+    for ok in ('/turtlesim', '/lab/turtlesim'):
+        assert checks.node_name(ok) is None, ok
+    for bad in ('turtlesim', '/', '/turtle sim', '/a//b', '/a/', '~turtlesim', None, 3):
+        assert "full name" in checks.node_name(bad), bad

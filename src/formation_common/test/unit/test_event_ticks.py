@@ -60,9 +60,10 @@ def test_a_slower_stream_ticks_at_each_message_and_says_so():
     ticks = EventTicks([Node(log, 'a')], 20.0)
     for k in (0, 7, 13):                 # 10 Hz team_poses
         assert ticks.on_message(stamp(k))
-    assert not ticks.slower              # two gaps: a start, a pause
+    assert not ticks.take_slower()       # two gaps: a start, a pause
     assert ticks.on_message(stamp(19))
-    assert ticks.slower
+    assert ticks.take_slower()
+    assert not ticks.take_slower()       # taken: said once, until three gaps come again
 
 
 def test_one_gap_is_no_slower_stream():
@@ -70,7 +71,7 @@ def test_one_gap_is_no_slower_stream():
     ticks = EventTicks([Node(log, 'a')], 20.0)
     for k in (0, 4, 20, 22, 23, 26, 29, 32, 35, 38, 41):
         ticks.on_message(stamp(k))
-    assert not ticks.slower
+    assert not ticks.take_slower()
 
 
 def test_every_node_of_the_round_ticks_inside_around():
@@ -88,7 +89,7 @@ def test_a_stamp_going_back_drops_what_the_nodes_stored_and_ticks_afresh():
     assert log == [('a', 'tick')]
     assert ticks.on_message(stamp(2))     # a restarted simulator
     assert log == [('a', 'tick'), ('a', 'jumped'), ('a', 'tick')]
-    assert not ticks.slower
+    assert not ticks.take_slower()
 
 
 @pytest.fixture
