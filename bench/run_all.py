@@ -38,8 +38,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # spacing.py (a team to formations spaced 0.94-1.25 m apart: the spacing check's evidence).
 # robot_filter.py (the per-robot filter's cost per command against another commit's, on the
 # same recorded calls: a before/after of a change, not a figure of one tree).
+# determinism.py (square.launch at 1x and at 0, seed by seed, both modes: about 25 minutes for
+# its 20 seeds, past the budget).
 BY_HAND = {'one_process.py', 'distributed.py', 'close_starts.py', 'hosts.py',   # hosts.py: root, namespaces
-           'spacing.py', 'robot_filter.py'}
+           'spacing.py', 'robot_filter.py', 'determinism.py'}
 
 
 def budgeted(step):

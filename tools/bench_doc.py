@@ -36,6 +36,8 @@ BY_HAND_FIGURES = {
                    'team of twenty reach it'),
     'robot_filter.py': ('../bench/robot_filter.md', 'the per-robot filter\'s cost per command against another '
                         'commit\'s, on the same recorded calls'),
+    'determinism.py': ('../bench/determinism.md', 'the same seeds at 1× and as fast as it can, both modes: the '
+                       'times to formation and the tracks compared'),
 }
 
 

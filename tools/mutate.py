@@ -158,6 +158,18 @@ MUTANTS = [
            ['src/formation_bringup/test/unit/test_team_pose_feed.py'],
            'robot_nodes ticking on /team_poses (one_process:=true) ticks before it converts the message\'s '
            'poses: each round drives on the last period\'s poses, the race the event ticks removed'),
+    mutant('pipeline_gap_long', 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/pacing.py',
+           '        self.gap = max(1, int(math.floor(pace / dt + 1e-9)))',
+           '        self.gap = max(1, int(math.floor(pace / dt + 1e-9))) + 1',
+           ['src/headless_turtlesim/headless_turtlesim/test/unit/test_pacing.py'],
+           'a pipelined command allows one step too many: the simulator can pass the step the next '
+           'tick\'s commands act in before they come, and they act late, at another step at each speed'),
+    mutant('pipelined_acts_on_arrival', 'src/headless_turtlesim/headless_turtlesim/src/headless_turtlesim/turtle.py',
+           '        if tick is not None and world.pipeline is not None:',
+           '        if tick is not None and world.pipeline is None:',
+           ['rostest:headless_turtlesim pipelined.test'],
+           'with ~pipelined the simulator still applies each command at the step it comes: the step '
+           'it acts in depends on the driver\'s wall-time delay'),
     mutant('cmd_batch_hides_cmd_vel', 'src/formation_bringup/src/formation_bringup/command_batch.py',
            "    others = [c for c in conns if getattr(c, 'endpoint_id', None) != callerid]",
            '    others = []',

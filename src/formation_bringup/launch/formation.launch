@@ -31,6 +31,7 @@
   <arg name="base_cmd_vel" default="cmd_vel" doc="each robot's base velocity topic, relative to its namespace (a TurtleBot 2: mobile_base/commands/velocity): the last layer's output"/>
   <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
   <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
+  <arg name="pipelined" default="true" doc="headless with one_process:=true: each tick's commands act a fixed 64 ms after the poses they answer, whenever they come (the simulator's ~pipelined): the same steps at every speed, and the simulator steps on while the robots compute; false: they act when they come"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
   <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
   <arg name="pose_source" default="auto" doc="one_process:=true: what feeds the hosted pose_convs: pose (each turtle's own pose topic, as a separate pose_conv), team_poses (the headless simulator's one /team_poses a control period, which robot_nodes reads for its safety filters anyway: no message per turtle), auto (team_poses with sim:=headless and no localization, else pose)"/>
@@ -74,6 +75,9 @@
          (and, pose_source team_poses, for every robot's pose_conv in robot_nodes) -->
     <param name="team_poses_rate" value="$(eval 20.0 if arg('robot_safety') or arg('pose_source_mode') == 'team_poses' else 0.0)"/>
     <param name="team_cmd_vel" value="$(arg team_cmd_vel)"/>   <!-- '': only each turtle's cmd_vel -->
+    <!-- ... each batch acting a fixed number of steps after the tick of its stamp (lockstep with the
+         robots' rounds overlapped with the simulator's steps) -->
+    <param name="pipelined" value="$(eval arg('pipelined') and arg('team_cmd_vel') != '' and float(arg('pace')) > 0)"/>
     <!-- the robots' bases and localization (headless_turtlesim.bases); the pose noise seeded as the spawn -->
     <param name="base" value="$(arg base)"/>
     <param if="$(eval arg('base') != 'ideal')" name="noise_seed" value="$(arg seed)"/>

@@ -11,7 +11,7 @@ install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  foreach(t interface sim_time sim_time_public draw_square shutdown pacing undriven)
+  foreach(t interface sim_time sim_time_public draw_square shutdown pacing undriven pipelined)
     add_rostest(test/${t}.test)
   endforeach()
 endif()

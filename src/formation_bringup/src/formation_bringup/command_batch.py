@@ -51,15 +51,19 @@ class CommandBatch:
         self.pub = publisher if publisher is not None else loop_publisher(topic, TeamCommands)
         self.local = threading.local()
 
-    def begin(self):
+    def begin(self, stamp=None):
+        """A round starts; ``stamp``: its tick's time (the /team_poses it answers), which the
+        batch carries (the simulator's ~pipelined acts on it), else the time it is sent."""
         self.local.items = []
+        self.local.stamp = stamp
 
     def end(self):
         items, self.local.items = getattr(self.local, 'items', None), None
         if not items:
             return
         msg = TeamCommands()
-        msg.header.stamp = rospy.Time.now()
+        stamp = getattr(self.local, 'stamp', None)
+        msg.header.stamp = stamp if stamp is not None else rospy.Time.now()
         for name, cmd in items:
             msg.names.append(name)
             msg.commands.append(cmd)

@@ -107,3 +107,20 @@ def test_each_tick_thread_has_its_own_round():
     other.join()
     batch.end()
     assert [m.names for m in out.published] == [['turtle0']]
+
+
+def test_a_round_carries_its_ticks_stamp():
+    """The stamp of the team_poses a round answers, whenever the batch is sent: what the
+    simulator's ~pipelined acts on (pacing.Pipeline)."""
+    rospy.rostime.set_rostime_initialized(True)
+    rospy.rostime._set_rostime(rospy.Time(5, 0))
+    out = Pub()
+    batch = CommandBatch('/team_cmd_vel', '/turtlesim', publisher=out)
+    b0 = batch.publisher('turtle0', Pub('/turtlesim'))
+    batch.begin(rospy.Time(4, 992000000))
+    b0.publish(twist(1, 0))
+    batch.end()
+    batch.begin()                  # a round of a timer without a stamp: the time it is sent
+    b0.publish(twist(1, 0))
+    batch.end()
+    assert [m.header.stamp for m in out.published] == [rospy.Time(4, 992000000), rospy.Time(5, 0)]

@@ -59,11 +59,12 @@ class TickRate(object):
         self.last = self._aligned(now) if now - target > self.period * 2 else target
 
 
-def tick_round(nodes, around=None):
+def tick_round(nodes, around=None, stamp=None):
     """One round: tick() of every one of ``nodes``; ``around`` (robot_nodes' CommandBatch): its
-    begin() before and end() after, in this thread."""
+    begin(stamp) before and end() after, in this thread. ``stamp`` (rospy.Time): the tick's
+    time, which the round's TeamCommands carries (None: the time it is sent)."""
     if around is not None:
-        around.begin()
+        around.begin(stamp)
     try:
         for node in nodes:
             node.tick()
@@ -77,7 +78,7 @@ def run_ticks(nodes, rate_hz, around=None):
     of ROS time backwards drops what each had stored. ``around``: as tick_round's."""
     rate = TickRate(rate_hz)
     while not rospy.is_shutdown():
-        tick_round(nodes, around)
+        tick_round(nodes, around, None if rate.wall else rate.last)
         try:
             rate.sleep()
         except rospy.ROSTimeMovedBackwardsException:
@@ -164,6 +165,6 @@ class EventTicks(object):
         self.last_ns = ns
         if self.next_ns is not None and ns < self.next_ns:
             return False
-        tick_round(self.nodes, self.around)
+        tick_round(self.nodes, self.around, stamp)
         self.next_ns = (ns // self.period_ns + 1) * self.period_ns
         return True

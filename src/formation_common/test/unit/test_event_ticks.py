@@ -26,8 +26,8 @@ class Around:
     def __init__(self, log):
         self.log = log
 
-    def begin(self):
-        self.log.append('begin')
+    def begin(self, stamp=None):
+        self.log.append('begin' if stamp is None else ('begin', stamp.to_nsec()))
 
     def end(self):
         self.log.append('end')
@@ -77,8 +77,8 @@ def test_one_gap_is_no_slower_stream():
 def test_every_node_of_the_round_ticks_inside_around():
     log = []
     ticks = EventTicks([Node(log, 'a'), Node(log, 'b')], 20.0, Around(log))
-    ticks.on_message(stamp(0))
-    assert log == ['begin', ('a', 'tick'), ('b', 'tick'), 'end']
+    ticks.on_message(stamp(3))
+    assert log == [('begin', 3 * STEP_NS), ('a', 'tick'), ('b', 'tick'), 'end']   # the round's stamp: the message's
 
 
 def test_a_stamp_going_back_drops_what_the_nodes_stored_and_ticks_afresh():

@@ -41,6 +41,11 @@ Private parameters:
       topic: each entry is applied to the turtle it names exactly as a message on that turtle's
       cmd_vel (formation.launch, one_process:=true: /team_cmd_vel, robot_nodes' one message a
       tick instead of one cmd_vel delivery per robot; names of no turtle are ignored).
+  ~pipelined (bool, false): with ~team_cmd_vel, simulated time and ~pace: the commands of a
+      TeamCommands stamped with the tick it answers (robot_nodes stamps the /team_poses of its
+      round) act ceil(~pace / 16 ms) steps after that tick, whenever they come, and the
+      simulator steps on while the drivers compute them (pacing.Pipeline): the same steps at
+      any speed, and the two sides overlap (formation.launch sets it with one_process:=true).
   ~rospy_internals (bool, true): use the rospy 1.15 internals of
       headless_turtlesim.rospy_internals for speed; false (or another rospy) uses public API.
 
@@ -73,7 +78,7 @@ from headless_turtlesim import bases, png
 from headless_turtlesim.handoff import Handoff
 from headless_turtlesim.kinematics import DT, WORLD, valid
 from headless_turtlesim.names import name_error
-from headless_turtlesim.pacing import Pacer
+from headless_turtlesim.pacing import Pacer, Pipeline
 from headless_turtlesim.raster import DEFAULT_BACKGROUND
 from headless_turtlesim.rospy_internals import Internals
 from headless_turtlesim.services import Services
@@ -87,7 +92,9 @@ SPAWN_MARGIN = 1.0    # metres kept free along the walls by ~random_spawn
 def subscribe_team_commands(world, topic):
     """Take every command of each formation_msgs/TeamCommands on ``topic`` (~team_cmd_vel) as a
     message on the named turtle's cmd_vel, all at the step the message came (no queue limit:
-    two ticks' messages from one publisher in one read are both taken)."""
+    two ticks' messages from one publisher in one read are both taken); with the world's
+    ``pipeline`` (~pipelined) and a stamped message, all at a fixed number of steps after the
+    tick of its stamp (pacing.Pipeline)."""
     from formation_msgs.msg import TeamCommands
 
     def on_batch(msg):
@@ -96,11 +103,12 @@ def subscribe_team_commands(world, topic):
                                    % (topic, len(msg.names), len(msg.commands)))
             return
         step = world.step_count
+        tick = None if world.pipeline is None else world.pipeline.tick_step(msg.header.stamp.to_nsec())
         turtles = {t.name: t for t in list(world.turtles)}
         for name, cmd in zip(msg.names, msg.commands):
             t = turtles.get(name)
             if t is not None and t.alive:
-                t.command(world, cmd, step)
+                t.command(world, cmd, step, tick)
     return rospy.Subscriber(topic, TeamCommands, on_batch, queue_size=None)
 
 
@@ -196,6 +204,12 @@ def main():
         team_cmd = rospy.get_param('~team_cmd_vel', '')
         if not isinstance(team_cmd, str) or team_cmd.startswith('~') or any(c.isspace() for c in team_cmd):
             raise ConfigError('~team_cmd_vel must be a topic name (or empty: none), got %r' % (team_cmd,))
+        pipelined = rospy.get_param('~pipelined', False)
+        if not isinstance(pipelined, bool):
+            raise ConfigError('~pipelined must be true or false, got %r' % (pipelined,))
+        if pipelined and not (team_cmd and sim_time and float(pace) > 0):
+            raise ConfigError('~pipelined needs ~team_cmd_vel, simulated time (/use_sim_time) and ~pace > 0: '
+                              'the commands of a tick act a fixed number of steps after it, in lockstep')
         use_internals = rospy.get_param('~rospy_internals', True)
         if not isinstance(use_internals, bool):
             raise ConfigError('~rospy_internals must be true or false, got %r' % (use_internals,))
@@ -218,6 +232,8 @@ def main():
         if float(team_rate) > 0 else None
     world = World(sim_time, float(factor), initial, Handoff(stop, pacer), pacer, internals, team,
                   base_fig, noise_seed)
+    if pipelined:
+        world.pipeline = Pipeline(float(pace), DT)
     loop = StepLoop(world, float(factor), stop, float(publish_period) if sim_time else 0.0,
                     undriven_factor=float(undriven) if pacer else 0.0)
     rospy.loginfo('Starting turtlesim with node name %s (%s)' % (rospy.get_name(), internals.describe()))
@@ -239,7 +255,9 @@ def main():
     Services(world, path).advertise()
     if team_cmd:
         subscribe_team_commands(world, team_cmd)
-        rospy.loginfo('Taking commands from %s too (formation_msgs/TeamCommands)' % team_cmd)
+        rospy.loginfo('Taking commands from %s too (formation_msgs/TeamCommands%s)' % (
+            team_cmd, ', pipelined: each acts %d steps after the tick of its stamp' % world.pipeline.delay
+            if world.pipeline else ''))
 
     def on_shutdown():
         loop.shutdown()

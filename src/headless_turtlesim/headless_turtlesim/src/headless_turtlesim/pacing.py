@@ -58,7 +58,10 @@ class Pacer:
 
     def commanded(self, key, step):
         """A command for ``key`` arrived while the simulator was at ``step``."""
-        limit = step + self.lead
+        self.commanded_until(key, step + self.lead)
+
+    def commanded_until(self, key, limit):
+        """A command for ``key`` allows every step up to ``limit`` (a pipelined one: Pipeline)."""
         with self.cond:
             self.ever.add(key)
             self.limits[key] = limit
@@ -153,6 +156,73 @@ class Pacer:
 
 
 STEP_NS = 16000000          # one step in integer nanoseconds (kinematics.DT)
+
+
+class Pipeline:
+    """Commands that take effect a fixed number of steps after the tick they answer
+    (``~pipelined``: robot_nodes' formation_msgs/TeamCommands, stamped with the /team_poses they
+    were computed from).
+
+    Without it a paced simulator applies a command at the step it arrives, and waits for it at
+    most ``lead`` steps after the previous one: each control period is a round trip (the poses
+    out, the drivers' round, the commands back) while one side waits for the other, and a command
+    that arrives one step earlier or later acts one step earlier or later. Pipelined, the commands
+    of the tick at step P take effect at step ``P + delay`` (``delay`` = ``lead``: the next tick's
+    step, or the one after it), whenever they arrive, and they allow the simulator up to step
+    ``P + delay + gap`` (``gap``: the fewest steps between two ticks, ``floor(pace / dt)``). The
+    next tick comes at least ``gap`` steps after P, so the simulator never passes a tick's
+    effect step before its commands are in (it waits there); and a tick at most ``delay`` steps
+    after P is always reached, so it never waits for commands of a tick it has not shown. So
+    every command acts at the same step whatever the speed and the load (a real robot's
+    commands act a sensing delay after its poses, too), and while the drivers compute a
+    period's commands the simulator steps that period: the two sides overlap.
+
+    ``add`` from the command callbacks (any thread), ``due`` from the step thread.
+    """
+
+    def __init__(self, pace, dt):
+        self.delay = lead_steps(pace, dt)
+        self.gap = max(1, int(math.floor(pace / dt + 1e-9)))
+        self.lock = threading.Lock()
+        self.pending = []               # (effect step, arrival order, key, command), in arrival order
+        self.count = 0
+        self.late = 0                   # commands that came after their effect step (a stall)
+
+    @staticmethod
+    def tick_step(stamp_ns, step_ns=STEP_NS):
+        """The step of a tick stamped ``stamp_ns``: the first step at or after it, within a
+        microsecond (a stamp made from a float is a nanosecond off either way); None for a zero
+        stamp (a client that does not stamp its ticks: its commands act when they come)."""
+        if stamp_ns <= 0:
+            return None
+        return -(-(int(stamp_ns) - 1000) // step_ns)
+
+    def add(self, key, command, tick, step):
+        """``command`` for ``key`` answers the tick at step ``tick``; the simulator is at
+        ``step``. Returns the last step it allows (for Pacer.commanded_until)."""
+        effect = tick + self.delay
+        with self.lock:
+            self.count += 1
+            if effect < step:
+                self.late += 1
+            self.pending.append((effect, self.count, key, command))
+        return effect + self.gap
+
+    def due(self, step):
+        """[(key, command)] of every command whose effect step is ``step`` or earlier, in the
+        order they came (a later one for the same key overrides an earlier one)."""
+        with self.lock:
+            if not self.pending or min(p[0] for p in self.pending) > step:
+                return []
+            now = [p for p in self.pending if p[0] <= step]
+            self.pending = [p for p in self.pending if p[0] > step]
+        now.sort()
+        return [(key, cmd) for _, _, key, cmd in now]
+
+    def forget(self, key):
+        """``key`` is gone (a killed turtle): its pending commands are dropped."""
+        with self.lock:
+            self.pending = [p for p in self.pending if p[2] is not key]
 
 
 def publish_every_ns(period):

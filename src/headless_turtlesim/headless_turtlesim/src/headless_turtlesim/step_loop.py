@@ -95,6 +95,8 @@ class StepLoop:
                 self.waits += 1
                 if self.stop.is_set():
                     break
+            if world.pipeline is not None:
+                world.take_due()                     # before the step they act in
             world.step_count += 1
             ns = world.step_count * STEP_NS          # integer nanoseconds: no drift over hours
             world.sim_now = ns * 1e-9

@@ -54,13 +54,20 @@ class Turtle:
         # and never earlier than P (the pacer then lets the simulator reach the next tick).
         self.command(world, msg, world.step_count)
 
-    def command(self, world, msg, step):
+    def command(self, world, msg, step, tick=None):
         """Take a cmd_vel (``msg``, a geometry_msgs/Twist) that came at ``step``: from this
-        turtle's cmd_vel topic, or from a robot_nodes' formation_msgs/TeamCommands (the same)."""
+        turtle's cmd_vel topic, or from a robot_nodes' formation_msgs/TeamCommands (the same).
+        ``tick``: the step of the tick it answers, with the world's ``pipeline`` (~pipelined):
+        it then takes effect a fixed number of steps after that tick (pacing.Pipeline)."""
         vx, vy, w = msg.linear.x, msg.linear.y, msg.angular.z
         if not valid(vx, vy, w):
             rospy.logwarn_throttle(1.0, 'Ignoring cmd_vel for [%s] with a non-finite or absurd value '
                                    '(linear.x=%g, linear.y=%g, angular.z=%g)' % (self.name, vx, vy, w))
+            return
+        if tick is not None and world.pipeline is not None:
+            limit = world.pipeline.add(self, (vx, vy, w), tick, step)
+            if world.pacer is not None:
+                world.pacer.commanded_until(self, limit)
             return
         self.cmd = (vx, vy, w, world.now())
         if world.pacer is not None:

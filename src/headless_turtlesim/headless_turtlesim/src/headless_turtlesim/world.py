@@ -6,6 +6,7 @@ import rospy
 from headless_turtlesim import bases
 from headless_turtlesim.kinematics import CENTER, WALL_WARNING, Swarm
 from headless_turtlesim.names import name_error
+from headless_turtlesim.pacing import STEP_NS
 from headless_turtlesim.raster import DEFAULT_BACKGROUND, Canvas
 from headless_turtlesim.rospy_internals import Internals
 from headless_turtlesim.turtle import Turtle
@@ -29,6 +30,7 @@ class World:
         self.team = team             # a team_poses.TeamPosesPublisher, or None
         self.internals = internals or Internals()
         self.pacer = pacer
+        self.pipeline = None         # a pacing.Pipeline (~pipelined), or None
         self.handoff = handoff
         self.initial = initial
         self.swarm = Swarm()
@@ -44,6 +46,18 @@ class World:
     def now(self):
         """The clock the command timeout counts: simulated seconds, or wall time as turtlesim."""
         return self.sim_now if self.sim_time else time.monotonic()
+
+    def step_stamp(self):
+        """The simulated time of this step, exact (from the step count in integer nanoseconds: a
+        float's 2.4639999 s would name the step before to whoever counts steps from it)."""
+        ns = self.step_count * STEP_NS
+        return rospy.Time(ns // 1000000000, ns % 1000000000)
+
+    def take_due(self):
+        """Pipelined commands whose step has come take effect (step thread, before each step)."""
+        for t, (vx, vy, w) in self.pipeline.due(self.step_count):
+            if t.alive:
+                t.cmd = (vx, vy, w, self.now())
 
     # -- world operations (step thread) -------------------------------------------------------
     def _has(self, name):
@@ -82,6 +96,8 @@ class World:
                 t.close()
                 if self.pacer is not None:
                     self.pacer.forget(t)
+                if self.pipeline is not None:
+                    self.pipeline.forget(t)
                 return True
         return False
 
@@ -188,7 +204,7 @@ class World:
             poses, team_poses, ages = self._localized(poses)
         if self.team is not None:
             # each pose stamped when it was taken: a late localization's poses are that old
-            self.team.step(now, rospy.Time.from_sec(now) if self.sim_time else rospy.Time.now(),
+            self.team.step(now, self.step_stamp() if self.sim_time else rospy.Time.now(),
                            [t.name for t in turtles], team_poses, ages=ages)
         for i, (t, p) in enumerate(zip(turtles, poses)):
             if p is not None:

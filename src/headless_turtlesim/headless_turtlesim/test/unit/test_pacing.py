@@ -6,7 +6,7 @@ import time
 import pytest
 
 from headless_turtlesim.kinematics import DT
-from headless_turtlesim.pacing import Pacer, lead_steps, publish_due, publish_every_ns
+from headless_turtlesim.pacing import STEP_NS, Pacer, Pipeline, lead_steps, publish_due, publish_every_ns
 
 
 class FakeClock:
@@ -193,3 +193,72 @@ def test_ever_holds_the_turtles_that_have_had_a_command_until_forgotten():
     assert p.driven() == [] and p.ever == {'a', 'b'}
     p.forget('a')
     assert p.ever == {'b'}
+
+
+# -- Pipeline (~pipelined) -----------------------------------------------------------------------
+
+def test_a_pipelined_command_acts_delay_steps_after_its_tick_and_allows_delay_plus_gap():
+    pl = Pipeline(0.05, DT)
+    assert (pl.delay, pl.gap) == (4, 3)
+    assert pl.tick_step(10 * STEP_NS) == 10 and pl.tick_step(10 * STEP_NS - 1) == 10   # a float's stamp
+    assert pl.tick_step(10 * STEP_NS + 1) == 10 and pl.tick_step(10 * STEP_NS + 5000) == 11
+    assert pl.tick_step(int(0.05e9)) == 4            # a timer's tick at 50 ms: the step it fires at
+    assert pl.tick_step(0) is None                  # an unstamped batch: acts when it comes
+    assert pl.add('a', (0.5, 0.0, 0.1), 10, 11) == 17
+    assert pl.due(13) == []
+    assert pl.due(14) == [('a', (0.5, 0.0, 0.1))]
+    assert pl.due(14) == [] and pl.late == 0
+
+
+def test_pipelined_commands_come_due_in_tick_order_and_a_killed_turtle_loses_its_own():
+    pl = Pipeline(0.05, DT)
+    pl.add('a', (2.0, 0.0, 0.0), 13, 14)             # a later tick's, arriving first
+    pl.add('a', (1.0, 0.0, 0.0), 10, 14)
+    pl.add('b', (3.0, 0.0, 0.0), 10, 14)
+    pl.forget('b')
+    assert pl.due(20) == [('a', (1.0, 0.0, 0.0)), ('a', (2.0, 0.0, 0.0))]   # the later one wins
+    pl.add('a', (4.0, 0.0, 0.0), 10, 30)
+    assert pl.late == 1                              # came after its step (a stall): acts at once
+
+
+def run_pipelined(delays, period=0.05):
+    """The paced step loop with a pipelined driver that ticks at the first step of each period
+    and whose commands come ``delays[k]`` steps later (in tick order) if the simulator gets that
+    far, else when it waits for them; returns {tick step: the step its command acted in} of the ticks after the
+    first command came (before it nothing paces the simulator: a team being spawned), and the
+    times it waited."""
+    p, pl = Pacer(period, DT, 100.0), Pipeline(period, DT)
+    every = publish_every_ns(period)
+    pending, acted, waits, k, first = [], {}, 0, 0, None
+    step = 0
+    for _ in range(3000):
+        while not p.may_step(step) and p.blockers(step):
+            if not pending:
+                pytest.fail('stalled at step %d for a tick it has not shown' % step)
+            tick = pending.pop(0)[1]                 # the simulator waits: the command comes
+            p.commanded_until('c', pl.add('c', tick, tick, step))
+            waits += 1
+        for _, cmd in pl.due(step):
+            acted[cmd] = step + 1                    # takes effect in the step after ``step``
+        step += 1
+        for arrive, tick in [x for x in pending if x[0] <= step]:
+            pending.remove((arrive, tick))
+            p.commanded_until('c', pl.add('c', tick, tick, step))
+            first = step if first is None else first
+        if publish_due(step, every):                 # the poses go out; the driver ticks on them
+            # in tick order, as one publisher's messages on one connection come
+            arrive = max([step + delays[k % len(delays)]] + [a for a, _ in pending[-1:]])
+            pending.append((arrive, step))
+            k += 1
+    return {t: s for t, s in acted.items() if t > first}, waits
+
+
+@pytest.mark.parametrize('delays', [[0], [1], [3], [9], [0, 5, 1, 7, 2], [2, 0, 0, 6]])
+def test_pipelined_commands_act_at_the_same_steps_whenever_they_come(delays):
+    acted, waits = run_pipelined(delays)
+    reference, _ = run_pipelined([0])
+    common = sorted(set(acted) & set(reference))
+    assert len(common) > 100
+    assert all(acted[t] == reference[t] == t + Pipeline(0.05, DT).delay + 1 for t in common)
+    if min(delays) >= 1 + Pipeline(0.05, DT).delay:
+        assert waits > 0                             # it waited instead of running past them

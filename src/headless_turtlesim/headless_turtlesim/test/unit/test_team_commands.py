@@ -6,20 +6,23 @@ from formation_msgs.msg import TeamCommands
 from geometry_msgs.msg import Twist
 
 from headless_turtlesim import node
+from headless_turtlesim.kinematics import DT
+from headless_turtlesim.pacing import STEP_NS, Pipeline
 
 
 class Turtle:
     def __init__(self, name):
         self.name, self.alive, self.got = name, True, []
 
-    def command(self, world, msg, step):
-        self.got.append((msg.linear.x, msg.angular.z, step))
+    def command(self, world, msg, step, tick=None):
+        self.got.append((msg.linear.x, msg.angular.z, step) + (() if tick is None else (tick,)))
 
 
 class World:
     def __init__(self, *names):
         self.turtles = [Turtle(n) for n in names]
         self.step_count = 7
+        self.pipeline = None
 
 
 def batch(**cmds):
@@ -58,3 +61,17 @@ def test_a_malformed_batch_is_ignored(monkeypatch):
     msg.names.append('turtle1')
     subs[0](msg)
     assert world.turtles[0].got == [] and '2 names and 1 commands' in warned[0]
+
+
+def test_pipelined_a_stamped_batch_names_the_tick_it_answers(monkeypatch):
+    subs = []
+    monkeypatch.setattr(rospy, 'Subscriber', lambda topic, cls, cb, **kw: subs.append(cb))
+    world = World('turtle0')
+    world.pipeline = Pipeline(0.05, DT)
+    node.subscribe_team_commands(world, '/team_cmd_vel')
+    msg = batch(turtle0=(1.0, 0.0))
+    ns = 5 * STEP_NS
+    msg.header.stamp = rospy.Time(ns // 1000000000, ns % 1000000000)
+    subs[0](msg)
+    subs[0](batch(turtle0=(2.0, 0.0)))          # unstamped: acts at the step it came
+    assert world.turtles[0].got == [(1.0, 0.0, 7, 5), (2.0, 0.0, 7)]
