@@ -110,7 +110,7 @@ def summarize(runs, rtfs):
 def table(results, rtfs, seeds):
     names = {'separate': 'default launch (separate processes)', 'one_process': '`one_process:=true`'}
     modes = list(results)
-    lines = ['| square.launch, seeds 0..%d, at %s× and at %s× (0: as fast as it can, paced) | %s |'
+    lines = ['| square.launch, seeds 0..%d, at %g× and at %g× (0: as fast as it can, paced) | %s |'
              % (seeds - 1, rtfs[0], rtfs[1], ' | '.join(names[m] for m in modes)),
              '|---|' + '---|' * len(modes)]
 
@@ -177,7 +177,7 @@ def main():
         commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
                                 cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
         with open(args.out, 'w') as f:
-            f.write('# Determinism: the same seeds at %s× and at %s×\n\n' % tuple(rtfs)
+            f.write('# Determinism: the same seeds at %g× and at %g×\n\n' % tuple(rtfs)
                     + 'Produced on %s (%d cores, load average %.1f at the end, commit %s, %.0f s wall) by '
                     '`/usr/bin/python3 bench/determinism.py %s`. Not a pass/fail test; the module docstring '
                     'says what each row is.\n\n' % (time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()),
