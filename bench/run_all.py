@@ -88,6 +88,9 @@ def plan(seeds):
         ('paced_asked_5', 'closed_loop.py', ['--counts', '4', '--rtf', '5']),
         ('paced_asked_10', 'closed_loop.py', ['--counts', '4', '--rtf', '10']),
         ('paced_asked_20', 'closed_loop.py', ['--counts', '4', '--rtf', '20']),
+        # make demo's launch: one_process:=true (the pipelined lockstep) asked 10x and 20x
+        ('paced_asked_10_one_process', 'closed_loop.py', ['--counts', '4', '--rtf', '10', '--one-process']),
+        ('paced_asked_20_one_process', 'closed_loop.py', ['--counts', '4', '--rtf', '20', '--one-process']),
         # 50 turtles on the 3 m circle are 0.38 m apart: below the filter's 0.5 m, so without it
         ('paced_50_one_process', 'closed_loop.py', ['--counts', '50', '--one-process', 'safety:=false']),
         ('closed_loop_one_process', 'closed_loop.py', ['--counts', '4,10,20,50,100', '--one-process',
@@ -194,7 +197,9 @@ PACED = [('paced_default', 'default launch (separate nodes)', 0), ('paced_every_
          ('paced_one_process', '`one_process:=true`', 0),
          ('paced_one_process_every_step', '… with `publish_period:=0`', 0),
          ('paced_asked_5', 'default launch', 5), ('paced_asked_10', 'default launch', 10),
-         ('paced_asked_20', 'default launch', 20), ('paced_50_one_process', '`one_process:=true safety:=false`', 0)]
+         ('paced_asked_20', 'default launch', 20),
+         ('paced_asked_10_one_process', '`one_process:=true` (`make demo`)', 10),
+         ('paced_asked_20_one_process', '`one_process:=true` (`make demo`)', 20), ('paced_50_one_process', '`one_process:=true safety:=false`', 0)]
 
 
 def paced_table(results):

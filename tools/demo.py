@@ -2,6 +2,10 @@
 """make demo: roslaunch formation_stabilization square.launch, accelerated, until the report's
 square is reached; then a PNG snapshot of the canvas, and a clean stop.
 
+It runs the robot side as one process (`one_process:=true`, the pipelined lockstep), which keeps
+an asked 20x (bench/results.md: 20x asked, 20x measured); `--separate` runs the default launch
+(one process per node), whose ceiling on two cores is about 9x, so 20x asked gives about 8x.
+
 It uses a private ROS master on a free port (roslaunch starts it), so it does not disturb a
 master the user already runs, and stops everything it started.
 """
@@ -20,12 +24,15 @@ def main():
     ap.add_argument('--real-time-factor', type=float, default=20.0)
     ap.add_argument('--launch', default='square.launch')
     ap.add_argument('--wall-limit', type=float, default=120.0)
+    ap.add_argument('--separate', action='store_true',
+                    help='the default launch (one process per node) instead of one_process:=true')
     args = ap.parse_args()
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     png = os.path.join(out, os.path.splitext(args.launch)[0] + '.png')
     launch = start_roslaunch(['formation_stabilization', args.launch, 'seed:=%d' % args.seed,
-                              'real_time_factor:=%g' % args.real_time_factor, 'snapshot_path:=%s' % png])
+                              'real_time_factor:=%g' % args.real_time_factor, 'snapshot_path:=%s' % png,
+                              'one_process:=%s' % ('false' if args.separate else 'true')])
     try:
         return watch(launch, png, args.wall_limit)
     finally:
