@@ -4,7 +4,7 @@ square is reached; then a PNG snapshot of the canvas, and a clean stop.
 
 It runs the robot side as one process (`one_process:=true`, the pipelined lockstep), which keeps
 an asked 20x (bench/results.md: 20x asked, 20x measured); `--separate` runs the default launch
-(one process per node), whose ceiling on two cores is about 9x, so 20x asked gives about 8x.
+(one process per node), whose ceiling on two cores is about 9-12x: asked 20x, it runs 8-11x.
 
 It uses a private ROS master on a free port (roslaunch starts it), so it does not disturb a
 master the user already runs, and stops everything it started.

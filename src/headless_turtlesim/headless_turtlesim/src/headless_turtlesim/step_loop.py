@@ -7,7 +7,7 @@ import rospy
 from rosgraph_msgs.msg import Clock
 
 from headless_turtlesim.kinematics import DT
-from headless_turtlesim.pacing import STEP_NS, publish_due, publish_every_ns
+from headless_turtlesim.pacing import publish_due, publish_every_ns
 
 
 class StepLoop:
@@ -98,9 +98,8 @@ class StepLoop:
             if world.pipeline is not None:
                 world.take_due()                     # before the step they act in
             world.step_count += 1
-            ns = world.step_count * STEP_NS          # integer nanoseconds: no drift over hours
-            world.sim_now = ns * 1e-9
-            now = rospy.Time(ns // 1000000000, ns % 1000000000)
+            now = world.step_stamp()                 # integer nanoseconds: no drift over hours
+            world.sim_now = now.to_nsec() * 1e-9
             set_time(now)                            # our own time, without the /clock loopback
             due = publish_due(world.step_count, every_ns)
             if due:
