@@ -133,8 +133,8 @@ MUTANTS = [
            'the formation node reading every robot_pose from one /robot_poses dates each robot by the '
            'message, not by its own pose: an old pose in a fresh message looks fresh'),
     mutant('batch_first_robot_only', 'src/formation_bringup/src/formation_bringup/robot_nodes.py',
-           'self.batch.publish(robot_poses(done))',
-           'self.batch.publish(robot_poses(done[:1]))',
+           'self.batch.publish(robot_poses(done, ',
+           'self.batch.publish(robot_poses(done[:1], ',
            ['src/formation_bringup/test/unit/test_team_pose_feed.py'],
            'robot_nodes\' /robot_poses carries one robot of the period: the formation node and the '
            'emergency stop wait for, or trip on, the others'),

@@ -32,6 +32,7 @@
   <arg name="base" default="ideal" doc="ideal: turtlesim's kinematics exactly; turtlebot2, turtlebot3: that base's caps, acceleration limits, command latency and timeout, and a motion capture's pose rate, latency and noise, in the headless simulator; the controllers' and safety filters' caps follow it"/>
   <arg name="publish_period" default="0.05" doc="headless: /clock and the poses once per this many simulated s (the control period; 0: every 16 ms step, as turtlesim)"/>
   <arg name="pipelined" default="true" doc="headless with one_process:=true: each tick's commands act a fixed 64 ms after the poses they answer, whenever they come (the simulator's ~pipelined): the same steps at every speed, and the simulator steps on while the robots compute; false: they act when they come"/>
+  <arg name="lockstep_goals" default="true" doc="one_process:=true with the pipelined simulator: the formation node updates on the robot poses' stamps and every round of robot_nodes waits for the goals made from the poses of the round before (/team_goals): the same trajectories at every speed; false: the formation node on its timer, each controller taking its latest goal"/>
   <arg name="workspace" default="[0.0, 0.0, 11.088889, 11.088889]" doc="the arena [xmin, ymin, xmax, ymax], m, when the config sets no workspace (default: the simulator's world)"/>
   <arg name="pace" default="0.05" doc="headless: never step more than this many simulated s past a driven turtle's last cmd_vel (lockstep with the drivers); 0: the world does not wait (machines.launch: robots on other hosts)"/>
   <arg name="pose_source" default="auto" doc="one_process:=true: what feeds the hosted pose_convs: pose (each turtle's own pose topic, as a separate pose_conv), team_poses (the headless simulator's one /team_poses a control period, which robot_nodes reads for its safety filters anyway: no message per turtle), auto (team_poses with sim:=headless and no localization, else pose)"/>
@@ -45,6 +46,13 @@
        simulator reads instead of each robot's cmd_vel (still published to everyone else).
        Decided here only: launch_agents passes it on to robot_nodes.launch -->
   <arg name="team_cmd_vel" value="$(eval '/team_cmd_vel' if arg('robots') and arg('one_process') and arg('sim') == 'headless' and not arg('central_safety') and arg('base_cmd_vel') == 'cmd_vel' else '')"/>
+
+  <!-- the goals' lockstep, with the pipelined simulator and one robot_nodes fed from team_poses:
+       the formation node updates on the /robot_poses stamps and answers each one on /team_goals,
+       and robot_nodes' every round waits for the answer to the robot_poses before it, so that
+       the goals a round takes do not depend on when they came (formation_bringup.goal_lock).
+       Decided here only: launch_agents passes it on to robot_nodes.launch -->
+  <arg name="team_goals" value="$(eval '/team_goals' if arg('lockstep_goals') and arg('robot_poses') != '' and arg('team_cmd_vel') != '' and arg('pipelined') and float(arg('pace')) > 0 and int(arg('robot_processes')) == 1 and not arg('distributed') else '')"/>
 
   <!-- The headless simulator owns the clock; the real turtlesim knows only wall time. -->
   <param name="/use_sim_time" value="$(eval arg('sim') == 'headless')"/>
@@ -90,6 +98,7 @@
     <!-- the arena: the config's workspace, else the workspace arg -->
     <rosparam subst_value="true">workspace: $(arg workspace)</rosparam>
     <param name="robot_poses" value="$(arg robot_poses)"/>   <!-- '': one robot_pose subscription per agent -->
+    <param name="team_goals" value="$(arg team_goals)"/>   <!-- '': no lockstep, a timer's updates -->
     <rosparam command="load" file="$(arg config)"/>
     <param if="$(eval arg('config') == arg('default_config'))" name="formation" value="$(arg formation)"/>
     <!-- with a filter: formations with slots closer than safety_distance are refused, under twice it warned of -->
@@ -142,7 +151,7 @@
 
   <!-- One agent.launch per agent of the config (roslaunch XML cannot loop). -->
   <node if="$(arg robots)" pkg="formation_bringup" type="launch_agents" name="agents" required="true" output="screen"
-        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) robot_processes:=$(arg robot_processes) pose_source:=$(arg pose_source_mode) robot_poses:='$(arg robot_poses)' team_cmd_vel:='$(arg team_cmd_vel)' base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
+        args="--sim $(arg sim) $(arg config) respawn:=$(arg respawn) lossy:=$(arg lossy) drop:=$(arg drop) max_delay:=$(arg max_delay) seed:=$(arg seed) safety:=$(arg safety_mode) safety_distance:=$(arg safety_distance) distributed:=$(arg distributed) jitter:=$(arg jitter) one_process:=$(arg one_process) robot_processes:=$(arg robot_processes) pose_source:=$(arg pose_source_mode) robot_poses:='$(arg robot_poses)' team_cmd_vel:='$(arg team_cmd_vel)' team_goals:='$(arg team_goals)' base:=$(arg base) localization:='$(arg localization)' base_cmd_vel:=$(arg base_cmd_vel) workspace:='$(arg workspace)'"/>
 
   <!-- rviz:=true: the formation's markers (walls, slots, goals, graph, safety circles) and rviz -->
   <node if="$(arg rviz)" pkg="formation_stabilization" type="formation_markers" name="formation_markers"

@@ -22,6 +22,9 @@
   <!-- the commands of each tick in one formation_msgs/TeamCommands on this topic, for the
        headless simulator (formation.launch decides); empty: each robot's cmd_vel only -->
   <arg name="team_cmd_vel" default=""/>
+  <!-- the goals' lockstep: the formation node's answers to each robot_poses on this topic
+       (formation.launch decides); empty: each controller takes its latest goal message -->
+  <arg name="team_goals" default=""/>
   <arg name="name" default="robot_nodes"/>   <!-- the node's name: robot_nodes, or robot_nodes_2, ... with robot_processes:=N -->
   <node pkg="formation_bringup" type="robot_nodes" name="$(arg name)" respawn="$(arg respawn)">
     <rosparam param="agents" subst_value="true">$(arg agents)</rosparam>
@@ -34,6 +37,7 @@
     <param name="pose_source" value="$(arg pose_source)"/>
     <param name="robot_poses" value="$(arg robot_poses)"/>
     <param name="team_cmd_vel" value="$(arg team_cmd_vel)"/>
+    <param name="team_goals" value="$(arg team_goals)"/>
     <param if="$(eval tick != '')" name="tick" value="$(arg tick)"/>
   </node>
 </launch>

@@ -33,10 +33,14 @@ class FirstTurnThenMoveNode(object):
     comes from a pose_conv in this process, which calls on_pose itself (robot_nodes): no
     subscription to robot_pose then. ``on_command``: a callable(v, w) that gets every command
     too, in this process (robot_nodes hands it to the robot's safety filter without a hop).
+    ``goal_subscriber``: the goals come from elsewhere in this process, which calls on_goal itself
+    (robot_nodes' goal lockstep, formation_bringup.goal_lock): no goal subscription then, and
+    this subscriber's connections say whether a goal source is there.
     """
 
     def __init__(self, controller, frame_id, timeout, workspace=None, topics=None,
-                 service='~set_enabled', label='first_turn_then_move', local_pose=False, on_command=None):
+                 service='~set_enabled', label='first_turn_then_move', local_pose=False, on_command=None,
+                 goal_subscriber=None):
         names = dict(robot_pose='robot_pose', goal='goal', cmd_vel='cmd_vel')
         names.update(topics or {})
         self.controller = controller
@@ -49,7 +53,8 @@ class FirstTurnThenMoveNode(object):
         self._next_warn = {}
         self.pub = loop_publisher(names['cmd_vel'], Twist)
         self.estop = estop.listener()   # the lab's emergency stop (latched /emergency_stop)
-        self.subs = {GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
+        self.subs = {GOAL: goal_subscriber if goal_subscriber is not None else
+                     rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
         if not local_pose:
             self.subs[POSE] = rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1)
         self.enabled = True

@@ -16,8 +16,9 @@ pose_conv and first_turn_then_move; with robot_processes:=N too (default 1), N t
 agents split in order into N groups as equal as can be (nodes robot_nodes, robot_nodes_2, ...):
 a large team's robot side on several cores (robot_processes is not passed to agent.launch,
 nor pose_source, robot_nodes' ~pose_source: pose or team_poses, which needs --sim headless,
-nor robot_poses and team_cmd_vel, robot_nodes' ~robot_poses and ~team_cmd_vel: the topics of its
-batch of robot_poses and of its commands, or empty). --sim, safety:= and base:= are checked here, so that a
+nor robot_poses, team_cmd_vel and team_goals, robot_nodes' ~robot_poses, ~team_cmd_vel and
+~team_goals: the topics of its batch of robot_poses, of its commands and of the formation node's
+answers, or empty). --sim, safety:= and base:= are checked here, so that a
 launch file given an unknown simulator, safety mode or base, or sim:=turtlesim where turtlesim is not
 installed, stops at once with a message saying so.
 """
@@ -57,9 +58,9 @@ def _true(value):
 
 # the args of robot_nodes.launch that launch_agents passes on (the rest are agent.launch's only)
 ROBOT_NODES_ARGS = ('respawn', 'lossy', 'safety', 'localization', 'base_cmd_vel', 'pose_source', 'robot_poses',
-                    'team_cmd_vel')
+                    'team_cmd_vel', 'team_goals')
 # robot_nodes.launch's args only, not agent.launch's
-ROBOT_NODES_ONLY = ('robot_processes', 'pose_source', 'robot_poses', 'team_cmd_vel')
+ROBOT_NODES_ONLY = ('robot_processes', 'pose_source', 'robot_poses', 'team_cmd_vel', 'team_goals')
 # {agent} in an arg's value is replaced by the agent's name (localization:=/vrpn_client_node/{agent}/pose)
 AGENT_FIELD = '{agent}'
 

@@ -62,7 +62,8 @@ Private parameters:
                                  nobody reads). A robot's pose is converted only when its stamp
                                  in team_poses is newer than the last one converted (a stream
                                  that gave no new pose gives no new robot_pose); robot_pose is
-                                 stamped on arrival, as pose_conv stamps a Pose. Needs a
+                                 stamped on arrival, as pose_conv stamps a Pose (with
+                                 ~team_goals, with its stamp in team_poses). Needs a
                                  team_poses publisher (the simulator's ~team_poses_rate).
                                  Under simulated time with one tick loop (~tick shared, one
                                  rate), the controllers then tick on the team_poses that
@@ -85,6 +86,17 @@ Private parameters:
                                  layer publishes /<agent>/cmd_vel (the simulator's turtle topic).
     ~team_cmd_vel_reader         str ('/turtlesim'): the node that reads ~team_cmd_vel, to which
                                  each robot's own cmd_vel is then not sent
+    ~team_goals                  str ('': none): the goals' lockstep (formation_bringup.goal_lock):
+                                 the formation node answers each ~robot_poses on this topic
+                                 (formation_msgs/TeamPoses, its ~team_goals) with the goals it made
+                                 from it; each round waits for the answer to the robot_poses before
+                                 it and hands those goals to the controllers, which then subscribe
+                                 no goal topic. Needs ~robot_poses and the event ticks (simulated
+                                 time, one tick loop, ~pose_source team_poses). There the robot
+                                 poses are stamped with the team_poses' own stamps and the safety
+                                 filters read the round's stamp as the time, so that nothing a round
+                                 computes depends on when its messages came (formation.launch sets
+                                 it with one_process:=true and the pipelined simulator).
 """
 import sys
 import threading
@@ -96,6 +108,7 @@ from geometry_msgs.msg import Pose2D
 
 from formation_common.tick import EventTicks, loop_publisher, run_ticks, wait_for_time
 from formation_bringup.command_batch import CommandBatch
+from formation_bringup.goal_lock import GoalLock
 from first_turn_then_move.control import FirstTurnThenMove
 from first_turn_then_move.node import FirstTurnThenMoveNode
 from first_turn_then_move.params import check_params as controller_params
@@ -124,8 +137,11 @@ class TeamPoseFeed:
     team_poses). Each robot's pose is converted once per new stamp. ``topic`` None: no
     subscription (the caller calls ``on_team``)."""
 
-    def __init__(self, convs, topic='/team_poses', batch=None, ticks=None):
+    def __init__(self, convs, topic='/team_poses', batch=None, ticks=None, lock=None):
         self.convs = convs
+        # the goals' lockstep (~team_goals): robot poses stamped as team_poses stamps them, and
+        # each robot_poses batch noted for the answer the next round waits for
+        self.lock = lock
         # a formation_common.tick.EventTicks (simulated time, one tick loop): each message's
         # poses, then the round of ticks its stamp completes, in this thread
         self.ticks = ticks
@@ -159,7 +175,7 @@ class TeamPoseFeed:
             if last is not None and stamp <= last and last - stamp < 1.0:
                 continue      # no new pose of this robot (a time going back more than 1 s: a restart)
             self.last[name] = stamp
-            out = conv.convert(p.x, p.y, p.theta)
+            out = conv.convert(p.x, p.y, p.theta, t if self.lock is not None else None)
             if out is not None:
                 done.append((name, out))
         if self.ticks is not None:
@@ -167,7 +183,9 @@ class TeamPoseFeed:
             # robot poses go to the formation node and the emergency stop
             self.ticks.on_message(msg.header.stamp)
         if self.batch is not None and done:
-            self.batch.publish(robot_poses(done))
+            self.batch.publish(robot_poses(done, msg.header.stamp if self.lock is not None else None))
+            if self.lock is not None:
+                self.lock.published(msg.header.stamp, self.batch)
         if self.ticks is not None:
             if self.ticks.take_slower():
                 every(LOG_PERIOD * 12, ('robot_nodes', 'slow team_poses', id(self)), rospy.logwarn,
@@ -177,12 +195,13 @@ class TeamPoseFeed:
                       'rate?)')
 
 
-def robot_poses(done):
+def robot_poses(done, stamp=None):
     """One formation_msgs/TeamPoses of robot_pose messages ``done`` [(name, PoseStamped)], all in
     one frame: what ~robot_poses publishes for the formation node and the emergency stop, one
-    message a control period instead of one per robot."""
+    message a control period instead of one per robot; stamped ``stamp`` (default: the first
+    robot_pose's stamp)."""
     msg = TeamPoses()
-    msg.header.stamp = done[0][1].header.stamp
+    msg.header.stamp = done[0][1].header.stamp if stamp is None else stamp
     msg.header.frame_id = done[0][1].header.frame_id
     for name, out in done:
         p, o = out.pose.position, out.pose.orientation
@@ -233,6 +252,11 @@ def read_config():
     base_cmd_vel = rospy.get_param('~base_cmd_vel', 'cmd_vel')
     if checks.topic(base_cmd_vel):
         problems.append('bad parameter ~base_cmd_vel: ' + checks.topic(base_cmd_vel))
+    goals = rospy.get_param('~team_goals', '')
+    if checks.optional_topic(goals):
+        problems.append('bad parameter ~team_goals: ' + checks.optional_topic(goals))
+    elif goals and not batch:
+        problems.append('bad parameter ~team_goals: %s answers each ~robot_poses: needs ~robot_poses set' % goals)
     if problems:
         fatal(problems)
     per_agent, warnings = {}, []
@@ -261,7 +285,7 @@ def read_config():
         rospy.logwarn('robot_nodes: ' + text)
     # what feeds the hosted pose_convs: 'pose', 'team_poses', or None (none hosted)
     pc_source = pose_source if host_pc else None
-    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch, (team_cmd, reader)
+    return agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch, (team_cmd, reader), goals
 
 
 def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd_vel'):
@@ -283,11 +307,15 @@ def _robot_filter(agent, filt, opts, pose_topic, local_pose, teams, cmd_vel='cmd
 def main():
     """Hosts every agent's robot-side nodes until shutdown."""
     rospy.init_node('robot_nodes')
-    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch, (team_cmd, reader) = read_config()
+    agents, remaps, tick, intra, per_agent, pc_source, base_cmd_vel, batch, (team_cmd, reader), team_goals = \
+        read_config()
     commands = CommandBatch(team_cmd, reader) if team_cmd else None
     batched = []
     broadcaster = None
     controllers, rates, direct, filters, teams, convs = {}, {}, 0, 0, {}, {}
+    guards = []
+    # the goals' lockstep: the controllers' goals from the formation node's answers, per round
+    lock = GoalLock(team_goals, controllers) if team_goals else None
     for agent in agents:
         (frame_id, child, publish_tf), (params, rate, timeout, ftm_frame, workspace), filt = per_agent[agent]
         if pc_source and publish_tf and broadcaster is None:
@@ -301,7 +329,10 @@ def main():
                                      topics=topics,
                                      service=robot_scope.service_names(agent, FTM)['set_enabled'],
                                      label='%s/%s' % (agent, FTM), local_pose=local,
-                                     on_command=guard.on_wanted if guard else None)
+                                     on_command=guard.on_wanted if guard else None,
+                                     goal_subscriber=lock.subscriber if lock else None)
+        if guard is not None:
+            guards.append(guard)
         if pc_source:
             convs[agent] = PoseConv(frame_id, child, publish_tf,
                                     pose_topic=pc_topics['pose'] if pc_source == 'pose' else None,
@@ -327,10 +358,21 @@ def main():
     events = None
     if pc_source == 'team_poses' and len(groups) == 1 and not rospy.rostime.is_wallclock():
         rate, group = groups[0]
-        events = EventTicks([controllers[a] for a in group], rate, commands)
+        events = EventTicks([controllers[a] for a in group], rate, commands,
+                            prepare=lock.before_round if lock else None)
+    if lock is not None:
+        if events is None:
+            fatal(['bad parameter ~team_goals: the goals\' lockstep needs the event ticks: simulated time, one '
+                   'tick loop (~tick shared, one rate for every controller) and ~pose_source team_poses'])
+        # the filters' time: the round's stamp plus one period, about when its command acts (the
+        # pipelined simulator has it act 64 ms after the poses it answers), so that the poses'
+        # age, by which each pair's barrier grows, is what it will be then, whatever the clock says
+        act = 1.0 / groups[0][0]
+        for guard in guards:
+            guard.clock = lambda act=act: events.now() + act
     if pc_source == 'team_poses':
         TeamPoseFeed(convs, batch=loop_publisher(batch, TeamPoses) if batch else None,
-                     ticks=events)   # its subscription keeps it
+                     ticks=events, lock=lock)   # its subscription keeps it
     hosted = ('a pose_conv (fed from /team_poses) and a first_turn_then_move each' if pc_source == 'team_poses' else
               'a pose_conv and a first_turn_then_move each' if pc_source else
               'a first_turn_then_move each (robot_pose from the localization)')
@@ -340,6 +382,8 @@ def main():
         hosted += ', the bases on %s' % base_cmd_vel
     if commands is not None:
         hosted += ', the commands of %d of them in one %s a tick for %s' % (len(batched), team_cmd, reader)
+    if lock is not None:
+        hosted += ', the goals of each round from the %s answer to the robot_poses before it' % team_goals
     rospy.loginfo('robot_nodes: %d agents (%s), %s; %d tick '
                   'loop%s (%s%s)%s%s%s%s' % (
                       len(agents), ', '.join(agents), hosted, len(groups), '' if len(groups) == 1 else 's',

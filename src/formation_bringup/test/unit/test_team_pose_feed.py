@@ -11,7 +11,7 @@ class Conv:
     def __init__(self):
         self.got = []
 
-    def convert(self, x, y, theta):
+    def convert(self, x, y, theta, stamp=None):
         self.got.append((x, y, theta))
 
 
@@ -59,7 +59,7 @@ class StampedConv:
     def __init__(self, t):
         self.t = t
 
-    def convert(self, x, y, theta):
+    def convert(self, x, y, theta, stamp=None):
         import math
         from geometry_msgs.msg import PoseStamped
         out = PoseStamped()
@@ -126,3 +126,24 @@ def test_with_event_ticks_each_round_sees_the_poses_of_the_message_that_complete
         assert seen == [(0.064, (1, 2, 0)), (0.112, (2, 2, 0))]
     finally:
         rospy.rostime._rostime_current, rospy.rostime._rostime_initialized = saved
+
+
+def test_with_the_goal_lockstep_robot_poses_carry_the_team_poses_stamps():
+    """~team_goals: every robot pose stamped as team_poses stamps it and the batch as the message,
+    and each batch noted for the answer the next round waits for."""
+    got, noted = [], []
+
+    class Conv0:
+        def convert(self, x, y, theta, stamp=None):
+            got.append(stamp)
+            return StampedConv(9.0).convert(x, y, theta)
+
+    class Lock:
+        def published(self, stamp, publisher):
+            noted.append((stamp.to_sec(), publisher))
+
+    batch = Pub()
+    feed = TeamPoseFeed({'turtle0': Conv0()}, topic=None, batch=batch, lock=Lock())
+    feed.on_team(team(1.5, {'turtle0': (1, 2, 0)}, stamps=[1.45]))
+    assert [t.to_nsec() for t in got] == [rospy.Time.from_sec(1.45).to_nsec()]
+    assert batch.sent[0].header.stamp.to_sec() == 1.5 and noted == [(1.5, batch)]

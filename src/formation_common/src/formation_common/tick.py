@@ -136,8 +136,12 @@ class EventTicks(object):
     gaps in a row between two stamps were longer than 1.5 periods, since it was last taken).
     """
 
-    def __init__(self, nodes, rate_hz, around=None):
+    def __init__(self, nodes, rate_hz, around=None, prepare=None):
         self.nodes, self.around = nodes, around
+        # a callable(stamp) run before each round, in this thread (robot_nodes' GoalLock: the
+        # goals the round takes)
+        self.prepare = prepare
+        self.stamp = None     # rospy.Time of the round being ticked (None between rounds)
         self.period_ns = int(round(1e9 / rate_hz))
         self.next_ns = None
         self.last_ns = None
@@ -165,6 +169,42 @@ class EventTicks(object):
         self.last_ns = ns
         if self.next_ns is not None and ns < self.next_ns:
             return False
-        tick_round(self.nodes, self.around, stamp)
+        if self.prepare is not None:
+            self.prepare(stamp)
+        self.stamp = stamp
+        try:
+            tick_round(self.nodes, self.around, stamp)
+        finally:
+            self.stamp = None
         self.next_ns = (ns // self.period_ns + 1) * self.period_ns
         return True
+
+    def now(self):
+        """s, the time of the round being ticked (its message's stamp), else ROS time now: what
+        the nodes of a round read as the time, so that a round does not depend on how far the
+        clock has run on meanwhile (the pipelined simulator steps on while robots compute)."""
+        stamp = self.stamp
+        return (stamp if stamp is not None else rospy.Time.now()).to_sec()
+
+
+class Crossings(object):
+    """Which stamps of a stream (integer ns, in order) cross a whole multiple of a period: a
+    stamp is one when a multiple of ``period_ns`` lies in (previous stamp, stamp]. The first
+    stamp, and the first after one that went back (a restart), is none. ROS-free.
+
+    The formation node's updates in lockstep (``~team_goals``) are these crossings of its
+    period over the ``robot_poses`` stamps: the same stamps whenever each message comes, and
+    the same as any other reader of the same stream counts after its first message."""
+
+    def __init__(self, period_ns):
+        self.period_ns = int(period_ns)
+        if self.period_ns <= 0:
+            raise ValueError('period must be > 0 ns, got %r' % period_ns)
+        self.prev = None
+
+    def step(self, ns):
+        """True if ``ns`` crosses a multiple of the period since the previous stamp."""
+        prev, self.prev = self.prev, int(ns)
+        if prev is None or ns < prev:
+            return False
+        return ns // self.period_ns > prev // self.period_ns

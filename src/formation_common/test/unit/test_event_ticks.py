@@ -115,3 +115,36 @@ def test_wait_for_time_returns_when_the_clock_comes(sim_clock):
 def test_wait_for_time_gives_up_after_its_timeout(sim_clock):
     sim_clock(stamp(3))
     assert not wait_for_time(stamp(4), 0.1)
+
+
+def test_prepare_runs_before_each_round_and_now_is_the_rounds_stamp():
+    """EventTicks' ``prepare`` (robot_nodes' goal lockstep) runs before each round only, with its
+    stamp, and during the round ``now()`` is that stamp, however far ROS time has run."""
+    log = []
+
+    class Clocked:
+        def tick(self):
+            log.append(('tick', ticks.now()))
+
+    ticks = EventTicks([Clocked()], 20.0, prepare=lambda stamp: log.append(('prepare', stamp.to_nsec())))
+    for k in (4, 5, 7):          # 64 ms ticks; 80 ms is inside the period; 112 ms ticks
+        ticks.on_message(rospy.Time(0, k * STEP_NS))
+    assert log == [('prepare', 4 * STEP_NS), ('tick', 0.064), ('prepare', 7 * STEP_NS), ('tick', 0.112)]
+    assert ticks.stamp is None   # between rounds, now() is ROS time's
+
+
+def test_crossings_of_a_period_over_a_stream_of_stamps():
+    """Crossings: a stamp crossing a multiple of the period since the one before it; the first
+    stamp (and the first after one that went back) is none, so two readers that started at
+    different stamps agree from the first crossing both saw."""
+    from formation_common.tick import Crossings
+    rounds = [k * STEP_NS for k in (4, 7, 10, 13, 16, 19, 22, 25, 29)]   # 20 Hz rounds of 16 ms steps
+    a, b = Crossings(100000000), Crossings(100000000)
+    got_a = [ns for ns in rounds if a.step(ns)]
+    got_b = [ns for ns in rounds[2:] if b.step(ns)]           # a reader that came two rounds later
+    assert got_a == [7 * STEP_NS, 13 * STEP_NS, 19 * STEP_NS, 25 * STEP_NS]   # 112, 208, 304, 400 ms
+    assert got_b == got_a[1:]
+    assert not a.step(3 * STEP_NS)                           # back: none, then on from there
+    assert a.step(7 * STEP_NS)
+    with pytest.raises(ValueError):
+        Crossings(0)

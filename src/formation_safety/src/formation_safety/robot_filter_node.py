@@ -48,6 +48,12 @@ from formation_safety.decentralized import RobotFilter
 from formation_safety.defaults import read_params as filter_params, validate
 
 LOG_PERIOD = 5.0
+# a pose's age (s) is rounded to the microsecond: stamps are whole nanoseconds, but their
+# difference in floating point carries the rounding of the two times' magnitudes, so the same
+# age a minute into a run and a second into it would differ in the last bit, and with it the
+# barrier's distance and every command after (two runs of one seed, started at different
+# simulated times, parted so: doc/pacing.md section 15)
+AGE_DIGITS = 6
 NODE_DEFAULTS = dict(pose_timeout=1.0, blocked_after=5.0)
 
 
@@ -60,10 +66,12 @@ class TeamCache:
     def __init__(self, topic='team_poses', frame_id='world', label='safety_filter', subscribe=True):
         self.frame_id, self.label = frame_id.lstrip('/'), label
         self.lock = threading.Lock()
-        # every robot seen: its row in ``table`` (x, y, theta, stamp s), rows in the order first
-        # seen. An array, not a dict: each of a hundred filters takes every other robot's row at
-        # each of its commands, and a list of tuples turned into an array there was a tenth of
-        # robot_nodes' time at 100 turtles (py-spy, 2026-12-24)
+        # every robot seen: its row in ``table`` (x, y, theta, stamp s), rows in the order of
+        # the names. An array, not a dict: each of a hundred filters takes every other robot's row
+        # at each of its commands, and a list of tuples turned into an array there was a tenth of
+        # robot_nodes' time at 100 turtles (py-spy, 2026-12-24). By name, not in the order first
+        # seen: turtles spawned at once join the simulator in any order, and the neighbours'
+        # order decides the last bit of the filter's sums (two runs of one seed parted so)
         self.index = {}
         self.table = np.zeros((0, 4))
         self.sub = rospy.Subscriber(topic, TeamPoses, self.on_team, queue_size=1) if subscribe else None
@@ -80,9 +88,12 @@ class TeamCache:
             table = self.table
             new = [name for name, _ in team if name not in self.index]
             if new:
-                for name in new:
-                    self.index.setdefault(name, len(self.index))
-                table = np.vstack((table, np.zeros((len(self.index) - len(table), 4))))
+                names = sorted(set(self.index) | set(new))
+                index = {n: i for i, n in enumerate(names)}
+                grown = np.zeros((len(names), 4))
+                if len(self.index):
+                    grown[[index[n] for n in self.index]] = table[list(self.index.values())]
+                self.index, table = index, grown
             else:
                 table = table.copy()         # a filter may still be reading the old one
             if team:
@@ -94,7 +105,7 @@ class TeamCache:
         with self.lock:
             table, k = self.table, self.index.get(name)
         out = table.copy() if k is None else np.delete(table, k, axis=0)
-        out[:, 3] = np.maximum(0.0, now - out[:, 3])
+        out[:, 3] = np.maximum(0.0, np.round(now - out[:, 3], AGE_DIGITS))
         return out
 
 
@@ -103,7 +114,10 @@ class RobotFilterNode:
     robot_pose, cmd_vel_wanted, team_poses and cmd_vel (relative by default); ``private``: the
     prefix of ~closest and ~blocked; ``local_wanted``: the controller is in this process and
     calls on_wanted itself (robot_nodes), so no cmd_vel_wanted subscription; ``local_pose``
-    likewise for robot_pose; ``team``: a TeamCache shared with other filters (default: its own)."""
+    likewise for robot_pose; ``team``: a TeamCache shared with other filters (default: its own).
+    ``clock``: a callable giving the time (s) each command is filtered at (default ROS time now);
+    robot_nodes' event ticks give the round's stamp, so that a pose's age does not depend on
+    how far the pipelined simulator's clock has run on meanwhile."""
 
     def __init__(self, name, filt, frame_id, blocked_after, topics=None, private='~', label='safety_filter',
                  local_wanted=False, local_pose=False, team=None):
@@ -112,6 +126,7 @@ class RobotFilterNode:
         names.update(topics or {})
         self.name, self.filt, self.frame_id = name, filt, frame_id.lstrip('/')
         self.blocked_after, self.label = blocked_after, label
+        self.clock = None
         self.lock = threading.Lock()
         self.pose, self.pose_t = None, None
         self.blocked = False
@@ -150,7 +165,7 @@ class RobotFilterNode:
         if estop.halted(self.estop):   # the lab's emergency stop (zero until released), or shutdown
             self.publish(0.0, 0.0)
             return
-        now = rospy.Time.now().to_sec()
+        now = rospy.Time.now().to_sec() if self.clock is None else self.clock()
         with self.lock:
             pose, pose_t = self.pose, self.pose_t
         others = self.team.others(self.name, now)
@@ -160,7 +175,7 @@ class RobotFilterNode:
             self._warn('no_pose', 'waiting for its first robot_pose: zero velocity until then', rospy.loginfo)
             self.publish(0.0, 0.0)
             return
-        res = self.filt.filter(pose, (v, w), others, now=now, pose_age=max(0.0, now - pose_t))
+        res = self.filt.filter(pose, (v, w), others, now=now, pose_age=max(0.0, round(now - pose_t, AGE_DIGITS)))
         self.publish(*res.cmd)
         if math.isfinite(res.closest):
             self.closest_pub.publish(Float64(res.closest))

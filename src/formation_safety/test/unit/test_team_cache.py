@@ -49,3 +49,17 @@ def test_a_message_in_another_frame_or_ragged_is_ignored():
     bad.stamps = bad.stamps[:1]
     cache.on_team(bad)
     assert cache.others('x', 1.0).shape == (0, 4) and cache.index == {}
+
+
+def test_rows_are_in_the_order_of_the_names_whatever_order_the_robots_came_in():
+    """Turtles spawned at once join the simulator in any order; the filter's sums over its
+    neighbours must not depend on it (two runs of one seed parted by the last bit so)."""
+    rows = {'t0': (1.0, 1.0, 0.0, 1.0), 't1': (2.0, 2.0, 0.0, 1.0), 't2': (3.0, 3.0, 0.0, 1.0), 't3': (4.0, 4.0, 0.0, 1.0)}
+    seen = []
+    for order in (['t1', 't0', 't3', 't2'], ['t3', 't2', 't1', 't0']):
+        cache = TeamCache(subscribe=False)
+        cache.on_team(team('world', [(order[0],) + rows[order[0]]]))             # one first, then the rest
+        cache.on_team(team('world', [(n,) + rows[n] for n in order[1:]]))
+        seen.append(cache.others('t1', 1.0))
+    np.testing.assert_array_equal(seen[0], seen[1])
+    np.testing.assert_array_equal(seen[0][:, 0], [1.0, 3.0, 4.0])

@@ -17,7 +17,8 @@ from . import algorithm
 DEFAULTS = {'h': 0.25, 'theta': 0.0, 'rate': 10.0, 'reached_tolerance': 0.1,
             'stale_timeout': 2.0, 'frame_id': 'world', 'workspace': None,
             'safety_distance': 0.0,     # m the robots' safety filter keeps; 0: none (no spacing check)
-            'robot_poses': ''}          # a TeamPoses topic of every robot_pose (robot_nodes'); '': one each
+            'robot_poses': '',          # a TeamPoses topic of every robot_pose (robot_nodes'); '': one each
+            'team_goals': ''}           # lockstep: a TeamPoses answer to each robot_poses (robot_nodes'); '': none
 REQUIRED = ('agents', 'adjacency', 'formations', 'formation')
 KNOWN = REQUIRED + tuple(DEFAULTS)      # every parameter the formation node reads
 
@@ -46,6 +47,7 @@ class Config:
     workspace: tuple = None           # (xmin, ymin, xmax, ymax) or None
     safety_distance: float = 0.0      # m between centres the robots' filter keeps, 0: no filter
     robot_poses: str = ''             # TeamPoses topic with every robot_pose; '': <agent>/robot_pose each
+    team_goals: str = ''              # lockstep: every update's goals in one TeamPoses answering each robot_poses
     anchors: list = field(default_factory=list)
     warnings: list = field(default_factory=list)   # what start-up logs: slots the filter crowds
 
@@ -302,6 +304,10 @@ def from_params(params, dim=None):
     distance = number('safety_distance', get['safety_distance'], at_least=0.0)
     batch = get['robot_poses']
     need('robot_poses', checks.optional_topic(batch))
+    answers = get['team_goals']
+    need('team_goals', checks.optional_topic(answers))
+    if answers and not batch:
+        raise ConfigError('team_goals', 'the lockstep answers each ~robot_poses message: needs ~robot_poses set')
     warnings = []
     for name, z in shapes.items():
         why = fit_problem(z, ws)
@@ -319,7 +325,7 @@ def from_params(params, dim=None):
         rate=number('rate', get['rate'], above=0.0),
         reached_tolerance=number('reached_tolerance', get['reached_tolerance'], above=0.0),
         stale_timeout=number('stale_timeout', get['stale_timeout'], above=0.0),
-        frame_id=frame, safety_distance=distance, robot_poses=batch, warnings=warnings,
+        frame_id=frame, safety_distance=distance, robot_poses=batch, team_goals=answers, warnings=warnings,
         anchors=[agents[i] for i in np.flatnonzero(algorithm.out_degrees(a) == 0)])
 
 

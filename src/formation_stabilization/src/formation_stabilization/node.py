@@ -17,6 +17,17 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
     ~workspace         [xmin, ymin, xmax, ymax] of the arena (none): a pose outside it is ignored
                        (a localization fault), a goal is clamped to 0.45 m inside it
                        (config.WALL_MARGIN)
+    ~team_goals        a formation_msgs/TeamPoses topic ('': none, the default), with ~robot_poses:
+                       the lockstep. The updates are then the ~robot_poses messages whose stamps
+                       cross a multiple of 1/~rate (formation_common.tick.Crossings), each at
+                       the time of its stamp, instead of a timer's; the first only at a crossing
+                       of a multiple of START_PERIOD; and every robot_poses is answered on this
+                       topic, stamped as it: with every goal of the update it made, or with no
+                       names (none). robot_nodes' ~team_goals waits for the answer before its
+                       next round, so that the goals a round takes do not depend on when they
+                       came (formation.launch sets both with one_process:=true and the pipelined
+                       simulator). A timer still ticks while no robot_poses has come for
+                       FALLBACK_PERIODS periods and FALLBACK_WALL s.
 
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
 (geometry_msgs/PoseStamped), publishes <agent>/goal (geometry_msgs/PoseStamped). With
@@ -39,10 +50,11 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 from formation_common import silence
-from formation_common.tick import loop_publisher
+from formation_common.tick import Crossings, loop_publisher
+from geometry_msgs.msg import Pose2D
 from formation_common.throttle import every
 
-from formation_msgs.msg import FormationStatus
+from formation_msgs.msg import FormationStatus, TeamPoses
 
 from formation_stabilization import algorithm, config, node_common
 from formation_stabilization.pause import Hold
@@ -51,6 +63,14 @@ DIM = 2  # the node works in the plane; a pose's z is ignored
 HOLD = 1.0          # s under reached_tolerance for the formation to count as reached
 STATUS_PERIOD = 1.0  # s of ROS time between status messages when nothing changes
 PROGRESS_HELD = 10.0  # s of ROS time between progress lines once the formation is reached (1 s before)
+# lockstep (~team_goals): the first update comes at a robot_poses stamp crossing a multiple of this
+# (s): the simulator's 16 ms steps, the controllers' 20 Hz rounds and the 10 Hz updates fall the
+# same way every 0.4 s, so a formation started at any such crossing runs through the same steps
+START_PERIOD = 0.4
+# lockstep: the timer ticks in place of the robot_poses while none has come for this many periods
+# of ROS time and this many s of wall time
+FALLBACK_PERIODS = 5.0
+FALLBACK_WALL = 1.0
 
 
 class FormationNode:
@@ -75,7 +95,14 @@ class FormationNode:
         self.waiting = list(cfg.agents)
         self.silent = []
         self.last_status = None           # ROS time of the last status message
-        self.subs = node_common.subscribe_robot_poses(cfg, self._take)
+        # lockstep (~team_goals): updates on the robot_poses stamps, each message answered
+        self.answers = loop_publisher(cfg.team_goals, TeamPoses) if cfg.team_goals else None
+        self.crossings = Crossings(round(1e9 / cfg.rate)) if cfg.team_goals else None
+        self.start_crossings = Crossings(round(1e9 * START_PERIOD)) if cfg.team_goals else None
+        self.updated = False              # lockstep: an update has been made (the start is past)
+        self.last_batch = None            # lockstep: ROS time (s) of the latest robot_poses
+        self.subs = node_common.subscribe_robot_poses(cfg, self._take,
+                                                      after=self._on_batch if cfg.team_goals else None)
         node_common.advertise_formation_services(
             cfg, DIM, lambda: (self.formation_name, self.z, self.theta), self._change)
         self.hold = Hold()
@@ -125,9 +152,59 @@ class FormationNode:
         self.publish_status(rospy.Time.now())
 
     # --- the periodic update ----------------------------------------------------------------
-    def tick(self, event=None):
-        """One update: equation (1) on the latest poses, when every agent's pose is in and fresh."""
-        now = rospy.Time.now()
+    def _on_batch(self, msg):
+        """Lockstep: one robot_poses taken in; an update if its stamp crosses a period (the first
+        only at a crossing of START_PERIOD), and the answer on ~team_goals either way."""
+        stamp = msg.header.stamp
+        ns = stamp.to_nsec()
+        with self.lock:
+            self.last_batch = stamp.to_sec(), time.monotonic()
+            last = self.last_tick
+        due = self.crossings.step(ns)
+        start = self.start_crossings.step(ns)
+        # a robot_poses older than a fallback tick already made (it came late): no update from it,
+        # which would look like time going back; a restart goes back by far more
+        late = last is not None and stamp < last and (last - stamp).to_sec() < 1.0
+        goals = None
+        try:
+            if due and not late and (self.updated or start):
+                goals = self.tick(now=stamp)
+                self.updated = self.updated or goals is not None
+            self.answers.publish(self._answer(stamp, goals))
+        except rospy.ROSException:
+            if not rospy.is_shutdown():   # a publisher closed by the shutdown: no fault
+                raise
+
+    def _answer(self, stamp, goals):
+        """The ~team_goals answer to the robot_poses stamped ``stamp``: ``goals`` (n, 2) or None."""
+        answer = TeamPoses()
+        answer.header.stamp = stamp
+        answer.header.frame_id = self.cfg.frame_id
+        if goals is not None:
+            for name, (x, y) in zip(self.cfg.agents, goals.tolist()):
+                answer.names.append(name)
+                answer.poses.append(Pose2D(x, y, 0.0))
+                answer.stamps.append(stamp)
+        return answer
+
+    def on_timer(self, event=None):
+        """The timer's update: every period, or in lockstep only while no robot_poses comes (for
+        FALLBACK_PERIODS periods of ROS time and FALLBACK_WALL s of wall time both: a loaded
+        machine's formation node may lag a fast clock, and an update of the timer's then
+        would make the next robot_poses look late)."""
+        if self.answers is not None:
+            with self.lock:
+                last = self.last_batch
+            if last is not None:
+                ros_age = rospy.Time.now().to_sec() - last[0]
+                if 0.0 <= ros_age < FALLBACK_PERIODS / self.cfg.rate or time.monotonic() - last[1] < FALLBACK_WALL:
+                    return
+        self.tick()
+
+    def tick(self, now=None):
+        """One update: equation (1) on the latest poses, when every agent's pose is in and fresh,
+        at ROS time ``now`` (default: now). Returns the goals (n, 2), or None when none went out."""
+        now = rospy.Time.now() if now is None else now
         with self.lock:
             changed = self._check_time(now)
             waiting = [a for i, a in enumerate(self.cfg.agents) if i not in self.latest]
@@ -163,6 +240,7 @@ class FormationNode:
         if changed or self.last_status is None or (now - self.last_status).to_sec() >= STATUS_PERIOD \
                 or now < self.last_status:
             self.publish_status(now)
+        return goals
 
     def _check_time(self, now):
         """A simulator restart takes ROS time back: the poses from before it are forgotten."""
@@ -175,6 +253,7 @@ class FormationNode:
             self.started = None
             self.below_since = None
             self.reached = False
+            self.updated = False
         self.last_tick = now
         return back
 
@@ -282,5 +361,8 @@ def main():
                                               if algorithm.is_sparse(node.a) else 'dense'))
     # reset=True: a simulator restart takes ROS time back; the timer then starts afresh (and
     # tick() forgets the poses from before it) instead of stopping.
-    rospy.Timer(rospy.Duration(1.0 / cfg.rate), node.tick, reset=True)
+    rospy.Timer(rospy.Duration(1.0 / cfg.rate), node.on_timer, reset=True)
+    if cfg.team_goals:
+        rospy.loginfo('lockstep: an update on each %s crossing a period, every one answered on %s'
+                      % (cfg.robot_poses, cfg.team_goals))
     rospy.spin()

@@ -43,13 +43,15 @@ def read_private_config(known, parse, who):
     return cfg
 
 
-def subscribe_robot_poses(cfg, take):
+def subscribe_robot_poses(cfg, take, after=None):
     """The robot poses of ``cfg.agents`` in: ``take(i, x, y, frame_id, stamp)`` for agent i's
     each. One <agent>/robot_pose (geometry_msgs/PoseStamped) subscription per agent, or with
     ``cfg.robot_poses`` that one formation_msgs/TeamPoses (every robot_pose of a control period
     in one message: robot_nodes' ~robot_poses), names not in the team ignored. Returns the
     subscription of each agent, by index (the one shared subscription n times), whose
-    connections say whether its publisher is still there."""
+    connections say whether its publisher is still there. ``after(msg)``: called with each
+    TeamPoses once its poses are taken (the formation node's lockstep, ``cfg.team_goals``),
+    which then keeps every message (no queue limit): each one is an update's input."""
     if cfg.robot_poses:
         index = {name: i for i, name in enumerate(cfg.agents)}
         key = ('robot_poses', object())
@@ -63,7 +65,10 @@ def subscribe_robot_poses(cfg, take):
                 i = index.get(name)
                 if i is not None:
                     take(i, p.x, p.y, msg.header.frame_id, t)
-        return [rospy.Subscriber(cfg.robot_poses, TeamPoses, on_team, queue_size=1)] * cfg.n
+            if after is not None:
+                after(msg)
+        return [rospy.Subscriber(cfg.robot_poses, TeamPoses, on_team,
+                                 queue_size=None if after is not None else 1)] * cfg.n
 
     def on_pose(msg, i):
         p = msg.pose.position

@@ -50,16 +50,16 @@ class PoseConv(object):
     def on_pose(self, msg):
         self.convert(msg.x, msg.y, msg.theta)
 
-    def convert(self, px, py, theta):
-        """One planar pose (m, m, rad) out as robot_pose (stamped now), to the local receivers and tf.
-        Returns the robot_pose message (None: the pose was dropped)."""
+    def convert(self, px, py, theta, stamp=None):
+        """One planar pose (m, m, rad) out as robot_pose (stamped ``stamp``, default now), to the
+        local receivers and tf. Returns the robot_pose message (None: the pose was dropped)."""
         try:
             (x, y, z), (qx, qy, qz, qw) = turtle_pose_to_pose3d(px, py, theta)
         except ValueError as err:
             # throttled per object: one process hosting many agents (robot_nodes) shows each one's
             every(LOG_PERIOD, (self.label, 'pose', id(self)), rospy.logwarn, '%s: dropping pose: %s' % (self.label, err))
             return None
-        stamp = rospy.Time.now()
+        stamp = rospy.Time.now() if stamp is None else stamp
         out = PoseStamped()
         out.header.stamp = stamp
         out.header.frame_id = self.frame_id
