@@ -170,6 +170,17 @@ MUTANTS = [
            ['rostest:headless_turtlesim pipelined.test'],
            'with ~pipelined the simulator still applies each command at the step it comes: the step '
            'it acts in depends on the driver\'s wall-time delay'),
+    mutant('goal_lock_never_waits', 'src/formation_bringup/src/formation_bringup/goal_lock.py',
+           '            if self.answers.expected(answerers):',
+           '            if False:',
+           ['src/formation_bringup/test/unit/test_goal_lock.py', 'rostest:formation_bringup lockstep.test'],
+           'robot_nodes does not wait for the formation node\'s answer: each round takes the goals that '
+           'happened to come before it, and two runs of one seed part'),
+    mutant('goal_lock_takes_the_latest_only', 'src/formation_bringup/src/formation_bringup/goal_lock.py',
+           '        keys = sorted(k for k in self.by_stamp if k <= self.needed)',
+           '        keys = sorted(self.by_stamp)[-1:]',
+           ['src/formation_bringup/test/unit/test_goal_lock.py'],
+           'a round takes the newest answer only, one from after the robot_poses it answers too'),
     mutant('cmd_batch_hides_cmd_vel', 'src/formation_bringup/src/formation_bringup/command_batch.py',
            "    others = [c for c in conns if getattr(c, 'endpoint_id', None) != callerid]",
            '    others = []',
