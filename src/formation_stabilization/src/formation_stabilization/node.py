@@ -21,7 +21,8 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
                        the lockstep. The updates are then the ~robot_poses messages whose stamps
                        cross a multiple of 1/~rate (formation_common.tick.Crossings), each at
                        the time of its stamp, instead of a timer's; the first only at a crossing
-                       of a multiple of START_PERIOD; and every robot_poses is answered on this
+                       of a multiple of START_PERIOD, with a subscriber of the answers since the
+                       crossing before; and every robot_poses is answered on this
                        topic, stamped as it: with every goal of the update it made, or with no
                        names (none). robot_nodes' ~team_goals waits for the answer before its
                        next round, so that the goals a round takes do not depend on when they
@@ -100,6 +101,7 @@ class FormationNode:
         self.crossings = Crossings(round(1e9 / cfg.rate)) if cfg.team_goals else None
         self.start_crossings = Crossings(round(1e9 * START_PERIOD)) if cfg.team_goals else None
         self.updated = False              # lockstep: an update has been made (the start is past)
+        self.listening = False            # lockstep: the answers had a subscriber at the last START_PERIOD crossing
         self.last_batch = None            # lockstep: ROS time (s) of the latest robot_poses
         self.subs = node_common.subscribe_robot_poses(cfg, self._take,
                                                       after=self._on_batch if cfg.team_goals else None)
@@ -161,7 +163,13 @@ class FormationNode:
             self.last_batch = stamp.to_sec(), time.monotonic()
             last = self.last_tick
         due = self.crossings.step(ns)
-        start = self.start_crossings.step(ns)
+        start = False
+        if self.start_crossings.step(ns):
+            # the first update only once robot_nodes has been listening to the answers since the
+            # crossing before: an answer with the first goals must not go out to no one (a loaded
+            # machine's connection can take a while), and robot_nodes must wait for it
+            listening = self.answers.get_num_connections() > 0
+            start, self.listening = self.listening and listening, listening
         # a robot_poses older than a fallback tick already made (it came late): no update from it,
         # which would look like time going back; a restart goes back by far more
         late = last is not None and stamp < last and (last - stamp).to_sec() < 1.0
