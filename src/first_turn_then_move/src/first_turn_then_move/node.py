@@ -33,14 +33,14 @@ class FirstTurnThenMoveNode(object):
     comes from a pose_conv in this process, which calls on_pose itself (robot_nodes): no
     subscription to robot_pose then. ``on_command``: a callable(v, w) that gets every command
     too, in this process (robot_nodes hands it to the robot's safety filter without a hop).
-    ``goal_subscriber``: the goals come from elsewhere in this process, which calls on_goal itself
-    (robot_nodes' goal lockstep, formation_bringup.goal_lock): no goal subscription then, and
-    this subscriber's connections say whether a goal source is there.
+    ``ignore_goals_from``: a callable giving the names of nodes whose goal messages are not taken
+    from the goal topic (robot_nodes' goal lockstep, formation_bringup.goal_lock, hands the
+    formation node's goals over itself, through on_goal; any other node's goal is taken as ever).
     """
 
     def __init__(self, controller, frame_id, timeout, workspace=None, topics=None,
                  service='~set_enabled', label='first_turn_then_move', local_pose=False, on_command=None,
-                 goal_subscriber=None):
+                 ignore_goals_from=None):
         names = dict(robot_pose='robot_pose', goal='goal', cmd_vel='cmd_vel')
         names.update(topics or {})
         self.controller = controller
@@ -53,8 +53,8 @@ class FirstTurnThenMoveNode(object):
         self._next_warn = {}
         self.pub = loop_publisher(names['cmd_vel'], Twist)
         self.estop = estop.listener()   # the lab's emergency stop (latched /emergency_stop)
-        self.subs = {GOAL: goal_subscriber if goal_subscriber is not None else
-                     rospy.Subscriber(names['goal'], PoseStamped, self.on_goal, queue_size=1)}
+        self.ignore_goals_from = ignore_goals_from
+        self.subs = {GOAL: rospy.Subscriber(names['goal'], PoseStamped, self.on_goal_msg, queue_size=1)}
         if not local_pose:
             self.subs[POSE] = rospy.Subscriber(names['robot_pose'], PoseStamped, self.on_pose, queue_size=1)
         self.enabled = True
@@ -106,6 +106,14 @@ class FirstTurnThenMoveNode(object):
         with self.lock:
             self.fresh.update(POSE, (msg.pose.position.x, msg.pose.position.y, yaw),
                               msg.header.stamp.to_sec(), rospy.Time.now().to_sec())
+
+    def on_goal_msg(self, msg):
+        """A goal from the goal topic (not one of ``ignore_goals_from``'s nodes')."""
+        if self.ignore_goals_from is not None:
+            sender = (getattr(msg, '_connection_header', None) or {}).get('callerid')
+            if sender is not None and sender in self.ignore_goals_from():
+                return
+        self.on_goal(msg)
 
     def on_goal(self, msg):
         # The goal's orientation carries no meaning (identity by contract): not checked.

@@ -11,36 +11,16 @@ simulator (``~team_cmd_vel_reader``): a bag, rostopic or a test sees it as befor
 else subscribed nothing is serialised. A command published outside a tick (the last zero at
 shutdown) goes to every subscriber, the simulator too, as before.
 
-The per-connection skip uses rospy 1.15's publisher internals (``pub.impl.connections``, each
-with the subscriber's node name as ``endpoint_id``, and ``impl.publish(msg, connection_override)``,
-what rospy uses to send a latched message to one new subscriber); with a rospy that has them not,
-``publish_except`` publishes to all, and the simulator then applies each command twice (the
-same command, at the same step): correct, only slower.
+The per-connection skip is formation_common.tick.publish_except (rospy 1.15's publisher
+internals; with a rospy that has them not it publishes to all, and the simulator then applies
+each command twice, the same command at the same step: correct, only slower).
 """
 import threading
 
 import rospy
 from formation_msgs.msg import TeamCommands
 
-from formation_common.tick import loop_publisher
-
-
-def publish_except(pub, msg, callerid):
-    """Publish ``msg`` on ``pub`` to every subscriber but node ``callerid``."""
-    impl = getattr(pub, 'impl', None)
-    conns = getattr(impl, 'connections', None)
-    if conns is None or not hasattr(impl, 'publish'):
-        pub.publish(msg)
-        return
-    others = [c for c in conns if getattr(c, 'endpoint_id', None) != callerid]
-    if not others:
-        return
-    impl.acquire()
-    try:
-        for c in others:
-            impl.publish(msg, connection_override=c)
-    finally:
-        impl.release()
+from formation_common.tick import loop_publisher, publish_except
 
 
 class CommandBatch:

@@ -5,7 +5,9 @@ The formation node in lockstep (its ``~team_goals``) answers every robot_poses m
 publishes with one formation_msgs/TeamPoses stamped as it: every goal of the update that message
 made, or no names when it made none. Before each round robot_nodes waits for the answer to the
 robot_poses it published last, hands every goal in it to its agent's controller (their
-first_turn_then_move's on_goal: the checks of a goal message), and only then ticks. So the goals
+first_turn_then_move's on_goal: the checks of a goal message), and only then ticks. The
+controllers still take any other node's goal from their goal topics (a person's, a test's), as
+the separate nodes do. So the goals
 a round sees depend on the stamps alone, not on whether the formation node's answer came before
 or after the round, as they did when each controller took its latest goal message. A round waits only
 for an answer that will come: when a node that publishes the answers (connected to robot_nodes'
@@ -78,8 +80,9 @@ class GoalLock(object):
     """Subscribes the formation node's answers on ``topic`` and gives each round its goals:
     ``controllers`` {agent name: FirstTurnThenMoveNode}. ``before_round(stamp)`` for
     formation_common.tick.EventTicks' ``prepare``; ``published(stamp)`` after each robot_poses.
-    ``subscriber`` the answers' subscription (the controllers' goal input: its connections say
-    whether a formation node is there)."""
+    ``subscriber`` the answers' subscription; ``answerers()`` the nodes that publish them, whose
+    goal messages on each agent's goal topic the controllers then leave aside (they have those
+    goals from the answers; the formation node sends them there to everyone else only)."""
 
     def __init__(self, topic, controllers, wait=WAIT):
         self.controllers = controllers

@@ -90,8 +90,8 @@ Private parameters:
                                  the formation node answers each ~robot_poses on this topic
                                  (formation_msgs/TeamPoses, its ~team_goals) with the goals it made
                                  from it; each round waits for the answer to the robot_poses before
-                                 it and hands those goals to the controllers, which then subscribe
-                                 no goal topic. Needs ~robot_poses and the event ticks (simulated
+                                 it and hands those goals to the controllers (which still take
+                                 any other node's goal from their goal topics, as ever). Needs ~robot_poses and the event ticks (simulated
                                  time, one tick loop, ~pose_source team_poses). There the robot
                                  poses are stamped with the team_poses' own stamps and the safety
                                  filters read the round's stamp as the time, so that nothing a round
@@ -330,7 +330,7 @@ def main():
                                      service=robot_scope.service_names(agent, FTM)['set_enabled'],
                                      label='%s/%s' % (agent, FTM), local_pose=local,
                                      on_command=guard.on_wanted if guard else None,
-                                     goal_subscriber=lock.subscriber if lock else None)
+                                     ignore_goals_from=lock.answerers if lock else None)
         if guard is not None:
             guards.append(guard)
         if pc_source:

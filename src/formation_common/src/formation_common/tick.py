@@ -106,6 +106,33 @@ def loop_publisher(topic, data_class, wall_queue=1):
         return rospy.Publisher(topic, data_class, queue_size=None)
 
 
+def publish_except(pub, msg, skip):
+    """Publish ``msg`` on ``pub`` to every subscriber but the nodes named in ``skip`` (a node name,
+    or a set of them): a batch's reader that has the message in the batch already (robot_nodes'
+    /team_cmd_vel for the simulator, the formation node's /team_goals for robot_nodes).
+
+    Uses rospy 1.15's publisher internals (``pub.impl.connections``, each with the subscriber's
+    node name as ``endpoint_id``, and ``impl.publish(msg, connection_override)``, what rospy uses
+    to send a latched message to one new subscriber); with a rospy that has them not, it
+    publishes to all, and the reader then gets the message twice: correct, only slower. With no
+    other subscriber nothing is serialised."""
+    skip = {skip} if isinstance(skip, str) else set(skip)
+    impl = getattr(pub, 'impl', None)
+    conns = getattr(impl, 'connections', None)
+    if conns is None or not hasattr(impl, 'publish'):
+        pub.publish(msg)
+        return
+    others = [c for c in conns if getattr(c, 'endpoint_id', None) not in skip]
+    if not others:
+        return
+    impl.acquire()
+    try:
+        for c in others:
+            impl.publish(msg, connection_override=c)
+    finally:
+        impl.release()
+
+
 def wait_for_time(stamp, timeout):
     """Wait until ROS time is at least ``stamp`` (rospy.Time), ``timeout`` wall s at most (under
     rospy's time condition, which /clock notifies); True if it came."""

@@ -27,7 +27,9 @@ Private parameters (a YAML file loaded into the node, see config/default.yaml):
                        names (none). robot_nodes' ~team_goals waits for the answer before its
                        next round, so that the goals a round takes do not depend on when they
                        came (formation.launch sets both with one_process:=true and the pipelined
-                       simulator). A timer still ticks while no robot_poses has come for
+                       simulator). Each <agent>/goal then goes to every subscriber but the
+                       answers' (robot_nodes has the goals in the answer). A timer still ticks
+                       while no robot_poses has come for
                        FALLBACK_PERIODS periods and FALLBACK_WALL s.
 
 Per agent (names relative to the node's namespace): subscribes <agent>/robot_pose
@@ -51,7 +53,7 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Float64
 from formation_common import silence
-from formation_common.tick import Crossings, loop_publisher
+from formation_common.tick import Crossings, loop_publisher, publish_except
 from geometry_msgs.msg import Pose2D
 from formation_common.throttle import every
 
@@ -236,13 +238,18 @@ class FormationNode:
                 changed |= self._track_reached(now, self.error)
                 far = np.hypot(*(goals - p).T)
         if goals is not None:
+            # lockstep: the nodes that read the answers (robot_nodes) have these goals in them
+            skip = {c.endpoint_id for c in getattr(self.answers.impl, 'connections', ())} if self.answers else ()
             for i, pub in enumerate(self.goal_pubs):
                 msg = PoseStamped()
                 msg.header.stamp = now
                 msg.header.frame_id = self.cfg.frame_id
                 msg.pose.position.x, msg.pose.position.y = goals[i]
                 msg.pose.orientation.w = 1.0
-                pub.publish(msg)
+                if skip:
+                    publish_except(pub, msg, skip)
+                else:
+                    pub.publish(msg)
             self.error_pub.publish(Float64(self.error))
             self._progress(now, far)
         if changed or self.last_status is None or (now - self.last_status).to_sec() >= STATUS_PERIOD \
